@@ -1,0 +1,190 @@
+"""The ``phong-revisited`` command line.
+
+Every sub-command turns a :class:`~app.errors.PhongError` into one line on stderr and a
+non-zero exit; no traceback reaches the user for bad input.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+import warnings
+from pathlib import Path
+
+from app.errors import PhongError
+
+EXIT_ERROR = 2
+
+
+def _normals_parser(sub):
+    p = sub.add_parser(
+        "normals",
+        help="compute vertex normals for polygon soups (the paper's section 3)",
+        description="Orient every face and give each vertex one normal per fan, for any polygon "
+        "soup: flipped, non-manifold or non-orientable meshes included.",
+    )
+    p.add_argument("inputs", nargs="+", metavar="IN", help="OBJ, OFF, PLY or STL file(s)")
+    p.add_argument(
+        "-o",
+        "--output",
+        required=True,
+        metavar="OUT",
+        help="output file (.obj, .ply, .glb); a folder when several inputs are given",
+    )
+    p.add_argument(
+        "--format", choices=("obj", "ply", "glb"), default="obj", help="output format for a folder output (default obj)"
+    )
+    p.add_argument(
+        "--weights",
+        choices=("uniform", "area", "angle"),
+        default="angle",
+        help="face weights in a fan's mean (default angle; uniform is the paper's 1/k)",
+    )
+    p.add_argument(
+        "--crease",
+        type=_degrees,
+        default=None,
+        metavar="DEG",
+        help="do not average across edges sharper than DEG degrees",
+    )
+    p.add_argument(
+        "--weld",
+        type=_non_negative,
+        default=None,
+        metavar="TOL",
+        help="merge vertices closer than TOL before computing (STL: equal positions by default)",
+    )
+    p.add_argument("--report", default=None, metavar="REPORT.json", help="write the statistics as JSON")
+    p.set_defaults(run=_run_normals)
+
+
+def _degrees(text: str) -> float:
+    value = _number(text)
+    if not 0.0 <= value <= 180.0:
+        raise argparse.ArgumentTypeError(f"{text!r} is not an angle in degrees between 0 and 180")
+    return value
+
+
+def _non_negative(text: str) -> float:
+    value = _number(text)
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"{text!r} is negative, expected a distance >= 0")
+    return value
+
+
+def _number(text: str) -> float:
+    import math
+
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"{text!r} is not a finite number")
+    return value
+
+
+def _run_normals(args) -> int:
+    from app.meshio import WRITERS, load_mesh, save_mesh
+    from app.normals import compute_normals
+
+    inputs = [Path(p) for p in args.inputs]
+    out = Path(args.output)
+    several = len(inputs) > 1 or out.is_dir()
+    if several:
+        if out.exists() and not out.is_dir():
+            raise PhongError(f"{out}: is a file; with several inputs -o must be a folder")
+        targets = [out / f"{p.stem}.{args.format}" for p in inputs]
+        if len({t.name for t in targets}) < len(targets):
+            raise PhongError(f"{out}: two inputs have the same name; their outputs would collide")
+    else:
+        if out.suffix.lower() not in WRITERS:
+            raise PhongError(f"{out}: unknown output extension {out.suffix!r}, expected one of {', '.join(WRITERS)}")
+        targets = [out]
+    for src, dst in zip(inputs, targets, strict=True):
+        if dst.exists() and src.exists() and dst.resolve() == src.resolve():
+            raise PhongError(f"{dst}: is the input file; refusing to overwrite an input")
+    if several:
+        out.mkdir(parents=True, exist_ok=True)
+
+    reports = []
+    progress = _progress(len(inputs), several)
+    for src, dst in zip(inputs, targets, strict=True):
+        t0 = time.perf_counter()
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            mesh = load_mesh(src, args.weld)
+        for w in caught:
+            print(f"phong-revisited: warning: {w.message}", file=sys.stderr)
+        result = compute_normals(mesh, args.weights, args.crease)
+        save_mesh(dst, mesh, result)
+        report = {"input": str(src), "output": str(dst), **result.stats}
+        report["compute_seconds"] = report.pop("seconds")
+        report["seconds"] = time.perf_counter() - t0
+        reports.append(report)
+        if progress is not None:
+            progress.update(1)
+        if not several:
+            print(_summary(report))
+    if progress is not None:
+        progress.close()
+        for r in reports:
+            print(_summary(r))
+    if args.report:
+        from app.meshio.atomic import atomic_output
+
+        payload = reports[0] if not several else {"files": reports}
+        with atomic_output(args.report, "w") as fh:
+            json.dump(payload, fh, indent=2)
+            fh.write("\n")
+    return 0
+
+
+def _progress(total: int, show: bool):
+    if not show:
+        return None
+    from tqdm import tqdm
+
+    return tqdm(total=total, unit="mesh", file=sys.stderr, disable=None)
+
+
+def _summary(r: dict) -> str:
+    return (
+        f"{r['output']}: {r['faces']} faces, {r['classes']} classes "
+        f"({r['nonorientable_classes']} non-orientable), {r['flipped_faces']} flipped, "
+        f"{r['degenerate_faces']} degenerate, {r['vertices']} -> {r['output_vertices']} vertices "
+        f"in {r['seconds']:.2f} s"
+    )
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="phong-revisited",
+        description="van Overveld & Wyvill, Phong Normal Interpolation Revisited (1997): "
+        "vertex normals for any polygon soup and quadratic normal interpolation.",
+    )
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    _normals_parser(sub)
+    from app import bench
+
+    bench.add_parser(sub)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.run(args) or 0)
+    except PhongError as exc:
+        print(f"phong-revisited: error: {exc}", file=sys.stderr)
+        return EXIT_ERROR
+    except KeyboardInterrupt:
+        print("phong-revisited: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

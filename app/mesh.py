@@ -1,0 +1,132 @@
+"""The polygon mesh: vertices and faces as cyclic vertex lists (the paper's section 3.2).
+
+Faces are stored flat, CSR style: face ``f`` owns the corners
+``face_offsets[f] : face_offsets[f + 1]`` of ``corner_vertices``. A quad stays one face of
+four corners; nothing here triangulates.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import cached_property
+
+import numpy as np
+
+#: ``face_smoothing`` value of a face with no ``s`` statement: smooth with its neighbours.
+SMOOTH_UNSPECIFIED = -1
+#: ``face_smoothing`` value of ``s off`` / ``s 0``: the face is shaded flat.
+SMOOTH_OFF = 0
+
+
+@dataclass(eq=False)
+class PolygonMesh:
+    """A polygon soup with per-face attributes that restrict smoothing.
+
+    Attributes
+    ----------
+    vertices : (V, 3) float64
+    face_offsets : (F + 1,) int64, ``face_offsets[0] == 0``, non-decreasing
+    corner_vertices : (C,) int64, vertex index of each corner, ``C == face_offsets[-1]``
+    face_material : (F,) int32, index into ``materials`` or -1
+    face_group : (F,) int32, index into ``groups`` or -1
+    face_smoothing : (F,) int32, OBJ smoothing group: -1 unspecified, 0 off (flat), >0 group
+    materials, groups : names
+    corner_normals : (C, 3) float64 or None, normals read from the file (``vn``, PLY ``nx``)
+    source : str, where the mesh came from (for messages)
+    mtllib : str or None, the OBJ material library named by the file
+    warnings : things the reader noticed and accepted (a missing .mtl file, say)
+    """
+
+    vertices: np.ndarray
+    face_offsets: np.ndarray
+    corner_vertices: np.ndarray
+    face_material: np.ndarray | None = None
+    face_group: np.ndarray | None = None
+    face_smoothing: np.ndarray | None = None
+    materials: list[str] = field(default_factory=list)
+    groups: list[str] = field(default_factory=list)
+    corner_normals: np.ndarray | None = None
+    source: str = "<memory>"
+    mtllib: str | None = None
+    warnings: list[str] = field(default_factory=list)
+
+    def __post_init__(self):
+        self.vertices = np.ascontiguousarray(self.vertices, dtype=np.float64).reshape(-1, 3)
+        self.face_offsets = np.ascontiguousarray(self.face_offsets, dtype=np.int64)
+        self.corner_vertices = np.ascontiguousarray(self.corner_vertices, dtype=np.int64)
+        n_faces = len(self.face_offsets) - 1
+        assert n_faces >= 0 and self.face_offsets[0] == 0
+        assert self.face_offsets[-1] == len(self.corner_vertices)
+        for name in ("face_material", "face_group", "face_smoothing"):
+            value = getattr(self, name)
+            if value is None:
+                fill = SMOOTH_UNSPECIFIED if name == "face_smoothing" else -1
+                value = np.full(n_faces, fill, dtype=np.int32)
+            value = np.ascontiguousarray(value, dtype=np.int32)
+            assert value.shape == (n_faces,), f"{name} has {value.shape}, expected ({n_faces},)"
+            setattr(self, name, value)
+        if self.corner_normals is not None:
+            self.corner_normals = np.ascontiguousarray(self.corner_normals, dtype=np.float64)
+            assert self.corner_normals.shape == (len(self.corner_vertices), 3)
+
+    @classmethod
+    def from_faces(cls, vertices, faces, **kwargs) -> PolygonMesh:
+        """Build from a list of faces (each a sequence of vertex indices) or an (F, k) array."""
+        if isinstance(faces, np.ndarray) and faces.ndim == 2:
+            sizes = np.full(len(faces), faces.shape[1], dtype=np.int64)
+            corners = faces.reshape(-1)
+        else:
+            sizes = np.array([len(f) for f in faces], dtype=np.int64)
+            corners = (
+                np.concatenate([np.asarray(f, dtype=np.int64) for f in faces]) if len(faces) else np.zeros(0, np.int64)
+            )
+        offsets = np.zeros(len(sizes) + 1, dtype=np.int64)
+        np.cumsum(sizes, out=offsets[1:])
+        return cls(np.asarray(vertices, dtype=np.float64), offsets, corners, **kwargs)
+
+    # ------------------------------------------------------------------ derived
+    @property
+    def n_faces(self) -> int:
+        return len(self.face_offsets) - 1
+
+    @property
+    def n_vertices(self) -> int:
+        return len(self.vertices)
+
+    @property
+    def n_corners(self) -> int:
+        return len(self.corner_vertices)
+
+    @cached_property
+    def face_sizes(self) -> np.ndarray:
+        """(F,) int64: number of corners of each face."""
+        return np.diff(self.face_offsets)
+
+    @cached_property
+    def corner_face(self) -> np.ndarray:
+        """(C,) int64: the face each corner belongs to."""
+        return np.repeat(np.arange(self.n_faces, dtype=np.int64), self.face_sizes)
+
+    @cached_property
+    def corner_next(self) -> np.ndarray:
+        """(C,) int64: the next corner of the same face (cyclically)."""
+        nxt = np.arange(1, self.n_corners + 1, dtype=np.int64)
+        nonempty = self.face_sizes > 0
+        nxt[self.face_offsets[1:][nonempty] - 1] = self.face_offsets[:-1][nonempty]
+        return nxt
+
+    @cached_property
+    def corner_prev(self) -> np.ndarray:
+        """(C,) int64: the previous corner of the same face (cyclically)."""
+        prev = np.empty(self.n_corners, dtype=np.int64)
+        prev[self.corner_next] = np.arange(self.n_corners, dtype=np.int64)
+        return prev
+
+    def faces_list(self) -> list[list[int]]:
+        """The faces as Python lists (for tests and small meshes only)."""
+        o = self.face_offsets
+        cv = self.corner_vertices.tolist()
+        return [cv[o[f] : o[f + 1]] for f in range(self.n_faces)]
+
+    def is_triangles(self) -> bool:
+        return bool(self.n_faces) and bool(np.all(self.face_sizes == 3))

@@ -1,0 +1,83 @@
+"""Loading and saving meshes by file extension: OBJ, OFF, PLY, STL in; OBJ, PLY, GLB out."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from app.errors import MeshError, PhongError
+from app.mesh import PolygonMesh
+from app.meshio.obj import read_obj, write_obj
+from app.meshio.off import read_off
+from app.meshio.ply import read_ply, write_ply
+from app.meshio.stl import read_stl
+from app.weld import weld
+
+READERS = {".obj": read_obj, ".off": read_off, ".ply": read_ply, ".stl": read_stl}
+WRITERS = (".obj", ".ply", ".glb")
+
+
+def load_mesh(path: str | Path, weld_tolerance: float | None = None) -> PolygonMesh:
+    """Read a mesh by its extension. STL is welded (equal positions) by default;
+    ``weld_tolerance`` welds any format within that distance (0: equal positions)."""
+    path = Path(path)
+    reader = READERS.get(path.suffix.lower())
+    if reader is None:
+        raise MeshError(str(path), f"unknown extension {path.suffix!r}, expected one of {', '.join(READERS)}")
+    mesh = reader(path)
+    if weld_tolerance is None and path.suffix.lower() == ".stl":
+        weld_tolerance = 0.0
+    if weld_tolerance is not None:
+        mesh = weld(mesh, weld_tolerance)
+    return mesh
+
+
+def save_mesh(path: str | Path, mesh: PolygonMesh, result) -> None:
+    """Write ``mesh`` with the normals of ``result`` (an :class:`app.normals.NormalsResult`).
+
+    Faces keep the input order and cycle, reversed where the face was flipped, so the
+    written winding agrees with the normals.
+    """
+    from app.normals import oriented_faces
+
+    path = Path(path)
+    ext = path.suffix.lower()
+    if ext not in WRITERS:
+        raise PhongError(f"{path}: unknown output extension {path.suffix!r}, expected one of {', '.join(WRITERS)}")
+    perm = oriented_faces(mesh, result.face_sign)
+    normals = np.zeros((result.n_output, 3))
+    normals[result.corner_output] = result.corner_normal
+    if ext == ".obj":
+        write_obj(path, mesh, perm, result.corner_output, normals)
+        return
+    positions = np.zeros((result.n_output, 3))
+    positions[result.corner_output] = mesh.vertices[mesh.corner_vertices]
+    corners = result.corner_output[perm]
+    if ext == ".ply":
+        write_ply(path, positions, normals, mesh.face_offsets, corners)
+    else:
+        write_glb(path, positions, normals, mesh.face_offsets, corners)
+
+
+def write_glb(path, positions, normals, face_offsets, corners) -> None:
+    """Binary glTF through trimesh; glTF holds triangles only, so polygons are fanned."""
+    import trimesh
+
+    from app.meshio.atomic import atomic_output
+
+    tri = fan_triangles(face_offsets, corners)
+    mesh = trimesh.Trimesh(positions, tri, vertex_normals=normals, process=False)
+    data = mesh.export(file_type="glb")
+    with atomic_output(path, "wb") as fh:
+        fh.write(data)
+
+
+def fan_triangles(face_offsets: np.ndarray, corners: np.ndarray) -> np.ndarray:
+    """(T, 3) triangles fanning each polygon from its first corner (k - 2 per face)."""
+    sizes = np.diff(face_offsets)
+    n_tri = np.maximum(sizes - 2, 0)
+    face = np.repeat(np.arange(len(sizes)), n_tri)
+    local = np.arange(int(n_tri.sum())) - np.repeat(np.cumsum(n_tri) - n_tri, n_tri)
+    base = face_offsets[:-1][face]
+    return np.stack([corners[base], corners[base + local + 1], corners[base + local + 2]], axis=1)

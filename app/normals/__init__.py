@@ -1,0 +1,134 @@
+"""Vertex normals for any polygon soup: the three passes of section 3.
+
+>>> from app.normals import compute_normals
+>>> result = compute_normals(mesh, weights="angle", crease_deg=None)
+>>> result.corner_normal      # (C, 3) unit normal of every corner, oriented with its face
+>>> result.face_sign          # (F,) +1 / -1: -1 where the face was flipped
+
+``compute_normals`` runs
+
+1. :func:`~app.normals.face_normals.face_normals`: a normal up to sign per face (Newell),
+2. :func:`~app.normals.classes.equivalence_classes`: good-neighbour classes, oriented,
+3. :func:`~app.normals.fans.corner_normals`: one normal per fan at every vertex,
+
+in O(F + V) apart from one sort of the corner-edges.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from app.mesh import PolygonMesh
+from app.normals.classes import Classes, equivalence_classes
+from app.normals.edges import EdgeTable, edge_table, good_neighbour_edges
+from app.normals.face_normals import FaceNormals, face_normals
+from app.normals.fans import Fans, Weights, corner_normals
+
+__all__ = ["NormalsResult", "Weights", "compute_normals", "oriented_faces"]
+
+
+@dataclass
+class NormalsResult:
+    """Everything the three passes found.
+
+    Attributes
+    ----------
+    face_normal : (F, 3) float64, unit normal of each face after orientation (0 if degenerate)
+    face_sign : (F,) int8, +1 input winding kept, -1 face flipped
+    face_class : (F,) int64, equivalence class of each face
+    corner_normal : (C, 3) float64, unit normal of each corner (same order as the input)
+    corner_output : (C,) int64, output vertex of each corner (vertices split per fan)
+    n_output : int, number of output vertices
+    stats : dict, the report (see :meth:`report`)
+    """
+
+    face_normal: np.ndarray
+    face_sign: np.ndarray
+    face_class: np.ndarray
+    corner_normal: np.ndarray
+    corner_output: np.ndarray
+    n_output: int
+    stats: dict = field(default_factory=dict)
+    passes: tuple[FaceNormals, EdgeTable, Classes, Fans] | None = field(default=None, repr=False)
+
+    @property
+    def flipped(self) -> np.ndarray:
+        """(F,) bool: faces whose winding the result reverses."""
+        return self.face_sign < 0
+
+
+def compute_normals(
+    mesh: PolygonMesh,
+    weights: Weights | str = Weights.ANGLE,
+    crease_deg: float | None = None,
+) -> NormalsResult:
+    """Run the three passes on ``mesh``.
+
+    Parameters
+    ----------
+    mesh : the polygon soup (any winding, manifold or not, orientable or not)
+    weights : "uniform" (the paper's 1/k), "area" or "angle" (default)
+    crease_deg : stop averaging across edges whose faces meet at more than this dihedral
+        angle (degrees); None averages across every fan edge. Creases, materials and
+        smoothing groups never split a class, so orientation still spans them.
+    """
+    t0 = time.perf_counter()
+    weights = Weights(weights)
+    fn = face_normals(mesh)
+    edges = edge_table(mesh)
+    good = good_neighbour_edges(mesh, edges)
+    classes = equivalence_classes(mesh, edges, good, fn)
+    fans = corner_normals(mesh, edges, fn, classes, weights, crease_deg)
+    seconds = time.perf_counter() - t0
+
+    face_normal = fn.unit * classes.face_sign[:, None]
+    stats = {
+        "faces": mesh.n_faces,
+        "vertices": mesh.n_vertices,
+        "corners": mesh.n_corners,
+        "edges": edges.n_edges,
+        "good_edges": len(good[0]),
+        "boundary_edges": int((edges.uses == 1).sum()),
+        "nonmanifold_edges": int((edges.uses >= 3).sum()),
+        "classes": classes.n_classes,
+        "nonorientable_classes": int((~classes.orientable).sum()),
+        "closed_classes": int(classes.closed.sum()),
+        "flipped_faces": int((classes.face_sign < 0).sum()),
+        "degenerate_faces": int(fn.degenerate.sum()),
+        "fans": fans.n_fans,
+        "nonorientable_fans": fans.nonorientable_fans,
+        "fallback_corners": fans.fallback_corners,
+        "output_vertices": fans.n_output,
+        "weights": weights.value,
+        "crease_deg": crease_deg,
+        "seconds": seconds,
+    }
+    return NormalsResult(
+        face_normal=face_normal,
+        face_sign=classes.face_sign,
+        face_class=classes.face_class,
+        corner_normal=fans.corner_normal,
+        corner_output=fans.corner_output,
+        n_output=fans.n_output,
+        stats=stats,
+        passes=(fn, edges, classes, fans),
+    )
+
+
+def oriented_faces(mesh: PolygonMesh, face_sign: np.ndarray) -> np.ndarray:
+    """(C,) corner permutation writing every face in its oriented winding.
+
+    A flipped face keeps its first corner and reverses the rest: (v0, v1, .., vk-1) becomes
+    (v0, vk-1, .., v1). ``mesh.corner_vertices[perm]`` are the written corners and
+    ``corner_normal[perm]`` their normals.
+    """
+    c = np.arange(mesh.n_corners, dtype=np.int64)
+    start = mesh.face_offsets[:-1][mesh.corner_face]
+    size = mesh.face_sizes[mesh.corner_face]
+    local = c - start
+    flipped = face_sign[mesh.corner_face] < 0
+    rev = np.where(local == 0, 0, size - local)
+    return np.where(flipped, start + rev, c)
