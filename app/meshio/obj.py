@@ -112,14 +112,14 @@ def read_obj(path: str | Path) -> PolygonMesh:
             shown = key if len(key) <= 20 and key.isprintable() else key[:20].encode("unicode_escape").decode()
             raise MeshError(name, f"unknown statement {shown!r}, expected an OBJ statement (v, vn, f, ...)", i)
 
+    vertices = _parse_floats(name, v_lines, v_no, "vertex")
+    normals = _parse_floats(name, n_lines, None, "normal") if n_lines else np.zeros((0, 3))
     if not face_size:
         raise MeshError(
             name,
             f"no faces (found {len(v_lines)} vertices and {n_points_lines} point/line "
             "statements), expected at least one 'f' statement",
         )
-    vertices = _parse_floats(name, v_lines, v_no, "vertex")
-    normals = _parse_floats(name, n_lines, None, "normal") if n_lines else np.zeros((0, 3))
 
     sizes = np.asarray(face_size, dtype=np.int64)
     small = np.flatnonzero(sizes < 3)

@@ -1,0 +1,92 @@
+"""The fast engine against the slow literal one (app.normals.reference) on random soups:
+random winding, shared and non-manifold edges, repeated vertices, duplicate faces."""
+
+import numpy as np
+import pytest
+from configurations import crossing_sheets, cubes_sharing_edge, loop_back, moebius, v_fold
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from app.mesh import PolygonMesh
+from app.normals import compute_normals
+from app.normals.reference import reference_normals
+
+
+def assert_same(mesh, weights="angle", crease=None):
+    fast = compute_normals(mesh, weights=weights, crease_deg=crease)
+    slow = reference_normals(mesh, weights=weights, crease_deg=crease)
+    assert fast.face_class.tolist() == slow["face_class"]
+    fn, _, classes, _ = fast.passes
+    assert classes.orientable.tolist() == slow["orientable"]
+    orientable = classes.orientable[fast.face_class]
+    assert fast.face_sign[orientable].tolist() == np.asarray(slow["face_sign"])[orientable].tolist()
+    # corner normals in the frame of each face's input winding do not depend on the
+    # (arbitrary) orientation of non-orientable classes
+    own_fast = fast.corner_normal * fast.face_sign[mesh.corner_face][:, None]
+    own_slow = slow["corner_normal"] * np.asarray(slow["face_sign"])[mesh.corner_face][:, None]
+    degenerate = fn.degenerate[mesh.corner_face]
+    np.testing.assert_allclose(own_fast[~degenerate], own_slow[~degenerate], atol=1e-9)
+    np.testing.assert_allclose(np.abs(fast.corner_normal), np.abs(slow["corner_normal"]), atol=1e-9)
+    if classes.orientable.all():  # otherwise the split depends on the arbitrary face signs
+        assert fast.n_output == slow["n_output"]
+    assert np.isfinite(fast.corner_normal).all()
+
+
+@st.composite
+def soups(draw):
+    n_v = draw(st.integers(4, 9))
+    coords = draw(st.lists(st.tuples(*[st.integers(-3, 3)] * 3), min_size=n_v, max_size=n_v))
+    verts = np.array(coords, dtype=float) + np.random.default_rng(draw(st.integers(0, 99))).normal(0, 0.05, (n_v, 3))
+    n_f = draw(st.integers(1, 14))
+    faces = []
+    for _ in range(n_f):
+        k = draw(st.integers(3, min(5, n_v)))
+        if draw(st.integers(0, 9)) == 0:  # now and then a face with a repeated vertex
+            face = draw(st.lists(st.integers(0, n_v - 1), min_size=k, max_size=k))
+        else:
+            face = draw(st.lists(st.integers(0, n_v - 1), min_size=k, max_size=k, unique=True))
+        faces.append(face)
+    if draw(st.booleans()) and faces:  # a duplicate face, perhaps reversed
+        f = list(draw(st.sampled_from(faces)))
+        faces.append(f[::-1] if draw(st.booleans()) else f)
+    material = draw(st.lists(st.integers(-1, 1), min_size=len(faces), max_size=len(faces)))
+    return PolygonMesh.from_faces(verts, faces, face_material=material)
+
+
+@settings(max_examples=300, deadline=None)
+@given(soups(), st.sampled_from(["uniform", "area", "angle"]), st.sampled_from([None, 30.0, 100.0]))
+def test_fast_engine_equals_literal_one_on_random_soups(mesh, weights, crease):
+    assert_same(mesh, weights, crease)
+
+
+@st.composite
+def strips(draw):
+    """Quad strips (open, closed into a ring, or with a half twist) with random flips:
+    long fans and long classes, orientable and not."""
+    n = draw(st.integers(3, 12))
+    twist = draw(st.sampled_from(["open", "ring", "moebius"]))
+    t = np.linspace(0, 2 * np.pi, n, endpoint=False)
+    verts = [(np.cos(a) * (1 + s * np.cos(a / 2)), np.sin(a) * (1 + s * np.cos(a / 2)), s * np.sin(a / 2))
+             for a in t for s in (-0.3, 0.3)]  # fmt: skip
+    faces = []
+    for i in range(n if twist != "open" else n - 1):
+        b0, b1 = (2 * i + 2, 2 * i + 3) if i < n - 1 else ((0, 1) if twist == "ring" else (1, 0))
+        face = [2 * i, b0, b1, 2 * i + 1]
+        faces.append(face[::-1] if draw(st.booleans()) else face)
+    order = draw(st.permutations(range(len(faces))))
+    return PolygonMesh.from_faces(np.array(verts), [faces[i] for i in order])
+
+
+@settings(max_examples=100, deadline=None)
+@given(strips())
+def test_fast_engine_equals_literal_one_on_strips(mesh):
+    assert_same(mesh)
+
+
+@pytest.mark.parametrize(
+    "mesh",
+    [crossing_sheets()[0], loop_back("edge")[0], loop_back("vertex")[0], moebius(), cubes_sharing_edge(), v_fold()],
+    ids=["fig1a", "fig1b", "fig2b", "moebius", "cubes", "vfold"],
+)
+def test_fast_engine_equals_literal_one_on_the_paper_configurations(mesh):
+    assert_same(mesh)

@@ -1,0 +1,56 @@
+"""Every public mesh in meshes/real (see its SOURCES.md): the properties that must hold on
+any input, the fast engine equal to the literal one, and the facts SOURCES.md records."""
+
+import numpy as np
+import pytest
+from conftest import REAL_MESHES
+from test_normals_reference import assert_same
+
+from app.meshio import load_mesh
+from app.normals import compute_normals
+
+FILES = sorted(p for p in REAL_MESHES.iterdir() if p.suffix.lower() in (".obj", ".off", ".stl", ".ply"))
+
+
+@pytest.mark.parametrize("path", FILES, ids=[p.name for p in FILES])
+def test_every_corner_normal_is_unit_and_faces_its_face(path):
+    mesh = load_mesh(path)
+    r = compute_normals(mesh)
+    assert np.isfinite(r.corner_normal).all()
+    np.testing.assert_allclose(np.linalg.norm(r.corner_normal, axis=1), 1, atol=1e-12)
+    own = r.face_normal[mesh.corner_face]
+    assert (np.einsum("ij,ij->i", r.corner_normal, own)[np.abs(own).sum(1) > 0] > 0).all()
+
+
+@pytest.mark.parametrize("path", FILES, ids=[p.name for p in FILES])
+def test_fast_engine_equals_literal_one(path):
+    assert_same(load_mesh(path))
+
+
+@pytest.mark.parametrize(
+    ("name", "faces", "classes", "flipped"),
+    [
+        ("spot.obj", 5856, 1, 0),  # closed, consistent, outward: nothing to flip
+        ("decimated-knight.off", 1000, 1, 0),
+        ("cube4-shuffled.off", 6, 1, 1),  # 4 of 12 edges inconsistent: one quad flipped
+        ("shared.STL", 24, 2, 0),  # two boxes sharing an edge: one class each
+        ("halftunnel.off", 784, 1, 0),
+        ("suzanne.obj", 500, 3, 0),  # head and two eyes
+    ],
+)
+def test_known_topology(name, faces, classes, flipped):
+    mesh = load_mesh(REAL_MESHES / name)
+    r = compute_normals(mesh)
+    assert r.stats["faces"] == faces
+    assert r.stats["classes"] == classes
+    assert r.stats["flipped_faces"] == flipped
+
+
+def test_cube4_shuffled_faces_outward():
+    mesh = load_mesh(REAL_MESHES / "cube4-shuffled.off")
+    r = compute_normals(mesh)
+    centre = mesh.vertices.mean(0)
+    for f in range(mesh.n_faces):
+        c = mesh.vertices[mesh.corner_vertices[mesh.face_offsets[f] : mesh.face_offsets[f + 1]]].mean(0)
+        assert (c - centre) @ r.face_normal[f] > 0
+    assert mesh.is_triangles() is False  # quads stay quads
