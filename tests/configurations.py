@@ -78,7 +78,7 @@ def loop_back(touch="edge") -> tuple[PolygonMesh, dict]:
         extra = add((prof[1][0] + 0.05, prof[1][1] + 0.3), 1.0)
         last = [ids[(n - 1, 0)], x, extra, ids[(n - 1, 1)]]
     faces.append(last)
-    info = {"x": x, "row_a": list(range(n - 1)) + [len(faces) - 1], "first": 0, "second": 1, "last": len(faces) - 1}
+    info = {"x": x, "row_a": [*range(n - 1), len(faces) - 1], "first": 0, "second": 1, "last": len(faces) - 1}
     return PolygonMesh.from_faces(np.array(verts), faces), info
 
 

@@ -101,7 +101,6 @@ def test_obj_written_attributes_survive(tmp_path):
 
 def test_glb_is_written_as_triangles(tmp_path):
     import trimesh
-
     from configurations import cube
 
     v, f = cube()

@@ -122,11 +122,6 @@ def _edge_kernel(a, b, n_vertices):
     return corner_edge, order, starts[: n_edges + 1].copy(), verts[:n_edges].copy()
 
 
-def pair_key(f1: np.ndarray, f2: np.ndarray, n_faces: int) -> np.ndarray:
-    """An int64 key of the unordered face pair {f1, f2}."""
-    return np.minimum(f1, f2) * np.int64(n_faces) + np.maximum(f1, f2)
-
-
 def two_use_edges(mesh: PolygonMesh, edges: EdgeTable):
     """Edges with exactly two corner-edges, and those two corners.
 
@@ -157,16 +152,10 @@ def good_neighbour_edges(mesh: PolygonMesh, edges: EdgeTable):
     keep = f1 != f2
     edge, c1, c2, f1, f2 = edge[keep], c1[keep], c2[keep], f1[keep], f2[keep]
 
-    # Two faces that share two 2-use edges: their pair key appears twice.
-    key = pair_key(f1, f2, mesh.n_faces)
-    order = np.argsort(key)
-    ks = key[order]
-    dup_sorted = np.zeros(len(ks), dtype=bool)
-    same = ks[1:] == ks[:-1]
-    dup_sorted[1:] |= same
-    dup_sorted[:-1] |= same
-    shares_other = np.empty(len(ks), dtype=bool)
-    shares_other[order] = dup_sorted
+    # Two faces that share two 2-use edges: the partner repeats among a face's corners.
+    shares_other = _repeated_partner(
+        mesh.face_offsets, edges.corner_edge, edges.uses, edges.use_start, edges.use_corners, cf
+    )[c1]
 
     # Two faces that share a 2-use edge and an edge with three or more uses: rare (both
     # faces touch a non-manifold edge), so only those candidates are checked, by lookup.
@@ -196,6 +185,38 @@ def good_neighbour_edges(mesh: PolygonMesh, edges: EdgeTable):
 
     good = ~shares_other
     return edge[good], c1[good], c2[good]
+
+
+@njit(cache=True, nogil=True)
+def _repeated_partner(face_offsets, corner_edge, uses, use_start, use_corners, corner_face):
+    """(C,) bool: corner c's edge has two uses, and the face across it lies across another
+    2-use edge of c's face too. O(C) for faces up to 64 corners, a sort beyond."""
+    n_c = corner_edge.shape[0]
+    partner = np.full(n_c, -1, np.int64)
+    for c in range(n_c):
+        e = corner_edge[c]
+        if e >= 0 and uses[e] == 2:
+            s = use_start[e]
+            other = use_corners[s + 1] if use_corners[s] == c else use_corners[s]
+            partner[c] = corner_face[other]
+    repeated = np.zeros(n_c, np.bool_)
+    for f in range(face_offsets.shape[0] - 1):
+        s, e = face_offsets[f], face_offsets[f + 1]
+        if e - s <= 64:
+            for i in range(s, e):
+                if partner[i] < 0:
+                    continue
+                for j in range(i + 1, e):
+                    if partner[j] == partner[i]:
+                        repeated[i] = True
+                        repeated[j] = True
+        else:
+            idx = np.argsort(partner[s:e]) + s
+            for t in range(idx.shape[0] - 1):
+                if partner[idx[t]] >= 0 and partner[idx[t]] == partner[idx[t + 1]]:
+                    repeated[idx[t]] = True
+                    repeated[idx[t + 1]] = True
+    return repeated
 
 
 def concat_ranges(starts: np.ndarray, counts: np.ndarray) -> np.ndarray:

@@ -23,9 +23,9 @@ from numba import njit
 
 from app.mesh import SMOOTH_OFF, PolygonMesh
 from app.normals.classes import Classes
-from app.normals.edges import EdgeTable, concat_ranges, two_use_edges
+from app.normals.edges import EdgeTable
 from app.normals.face_normals import FaceNormals
-from app.normals.signed_union import signed_components
+from app.normals.signed_union import flatten, new_forest, union
 
 #: The normal a corner gets when neither its fan nor its face has one (a fan of degenerate
 #: faces only): +Z, as Blender does for zero-area faces.
@@ -66,61 +66,60 @@ class Fans:
     fallback_corners: int
 
 
-def fan_edges(mesh: PolygonMesh, edges: EdgeTable, face_class: np.ndarray):
-    """Corner-edge pairs (c1, c2) on edges that exactly two faces of one class use.
+@njit(cache=True, nogil=True)
+def _fans(
+    use_start, use_corners, corner_forward, corner_vertices, corner_next, corner_face, face_class,
+    material, group, smoothing, unit, degenerate, cos_crease,
+):  # fmt: skip
+    """Union-find over the corners: join the corners at both ends of every fan edge.
 
-    Returns (c1, c2), each (M,) int64.
+    A fan edge is an edge that exactly two corner-edges of one class use, from two
+    different faces, where smoothing is allowed (same material, group and smoothing group,
+    neither face flat, dihedral angle within the crease). Its two faces' corners at each
+    end are joined, with a flip when the faces traverse the edge the same way (their input
+    windings disagree). Edges with more uses are split by class first (a small count).
     """
-    cf = mesh.corner_face
-    _, c1, c2 = two_use_edges(mesh, edges)
-    keep = (face_class[cf[c1]] == face_class[cf[c2]]) & (cf[c1] != cf[c2])
-    c1, c2 = c1[keep], c2[keep]
-
-    multi = np.flatnonzero(edges.uses >= 3)
-    if len(multi):
-        idx = concat_ranges(edges.use_start[multi], edges.uses[multi])
-        corner = edges.use_corners[idx]
-        e = np.repeat(multi, edges.uses[multi])
-        key = e * np.int64(len(face_class) + 1) + face_class[cf[corner]]
-        order = np.argsort(key, kind="stable")
-        ks, corner = key[order], corner[order]
-        new = np.ones(len(ks), dtype=bool)
-        new[1:] = ks[1:] != ks[:-1]
-        start = np.flatnonzero(new)
-        size = np.diff(np.append(start, len(ks)))
-        pair = start[size == 2]
-        m1, m2 = corner[pair], corner[pair + 1]
-        distinct = cf[m1] != cf[m2]
-        c1 = np.concatenate([c1, m1[distinct]])
-        c2 = np.concatenate([c2, m2[distinct]])
-    return c1, c2
-
-
-def smooth_across(
-    mesh: PolygonMesh,
-    edges: EdgeTable,
-    fn: FaceNormals,
-    c1: np.ndarray,
-    c2: np.ndarray,
-    crease_deg: float | None,
-) -> np.ndarray:
-    """(M,) bool: may normals be averaged across the edge shared by corner-edges c1, c2?
-
-    No across a material, group or smoothing-group boundary, next to a flat face
-    (``s off``), or where the faces, oriented against each other through the edge, meet at
-    a dihedral angle above ``crease_deg``. Degenerate faces have no normal and no crease.
-    """
-    f1, f2 = mesh.corner_face[c1], mesh.corner_face[c2]
-    ok = mesh.face_material[f1] == mesh.face_material[f2]
-    ok &= mesh.face_group[f1] == mesh.face_group[f2]
-    ok &= mesh.face_smoothing[f1] == mesh.face_smoothing[f2]
-    ok &= mesh.face_smoothing[f1] != SMOOTH_OFF
-    if crease_deg is not None:
-        rel = np.where(edges.corner_forward[c1] == edges.corner_forward[c2], -1.0, 1.0)
-        cos = np.einsum("ij,ij->i", fn.unit[f1], fn.unit[f2]) * rel
-        has_normal = ~(fn.degenerate[f1] | fn.degenerate[f2])
-        ok &= ~has_normal | (cos >= np.cos(np.radians(crease_deg)))
-    return ok
+    n = corner_vertices.shape[0]
+    parent, rel, conflict = new_forest(n)
+    for e in range(use_start.shape[0] - 1):
+        s, t = use_start[e], use_start[e + 1]
+        for i in range(s, t):
+            c1 = use_corners[i]
+            k = face_class[corner_face[c1]]
+            # the partner: the only other use of this class on the edge, found once (i < j)
+            mate = -1
+            count = 0
+            for j in range(s, t):
+                if face_class[corner_face[use_corners[j]]] == k:
+                    count += 1
+                    if j > i and mate < 0:
+                        mate = use_corners[j]
+            if count != 2 or mate < 0:
+                continue
+            c2 = mate
+            f1, f2 = corner_face[c1], corner_face[c2]
+            if f1 == f2:
+                continue
+            if material[f1] != material[f2] or group[f1] != group[f2] or smoothing[f1] != smoothing[f2]:
+                continue
+            if smoothing[f1] == SMOOTH_OFF:
+                continue
+            same_dir = corner_forward[c1] == corner_forward[c2]
+            if cos_crease > -2.0 and not (degenerate[f1] or degenerate[f2]):
+                cos = unit[f1, 0] * unit[f2, 0] + unit[f1, 1] * unit[f2, 1] + unit[f1, 2] * unit[f2, 2]
+                if same_dir:
+                    cos = -cos
+                if cos < cos_crease:
+                    continue
+            n1, n2 = corner_next[c1], corner_next[c2]
+            if same_dir:  # both run a -> b: corners at a are c1, c2; at b, n1, n2
+                union(parent, rel, conflict, c1, c2, 1)
+                union(parent, rel, conflict, n1, n2, 1)
+            else:  # f2 runs b -> a: its corner at a is n2, at b it is c2
+                union(parent, rel, conflict, c1, n2, 0)
+                union(parent, rel, conflict, n1, c2, 0)
+    root, parity = flatten(parent, rel)
+    return root, parity, conflict
 
 
 def corner_weights(mesh: PolygonMesh, fn: FaceNormals, weights: Weights) -> np.ndarray:
@@ -145,20 +144,22 @@ def corner_normals(
     crease_deg: float | None = None,
 ) -> Fans:
     """Fans of every corner and the corner normals; see the module docstring."""
-    c1, c2 = fan_edges(mesh, edges, classes.face_class)
-    smooth = smooth_across(mesh, edges, fn, c1, c2, crease_deg)
-    c1, c2 = c1[smooth], c2[smooth]
-
-    # Each fan edge (a -> b in face f1, traversed by f2 too) joins f1's corner at a with f2's
-    # corner at a, and f1's corner at b with f2's corner at b.
-    nxt = mesh.corner_next
-    cv = mesh.corner_vertices
-    same_dir = cv[c1] == cv[c2]  # f2 runs a -> b as well: input windings disagree
-    a = np.concatenate([c1, nxt[c1]])
-    b = np.concatenate([np.where(same_dir, c2, nxt[c2]), np.where(same_dir, nxt[c2], c2)])
-    flip = np.concatenate([same_dir, same_dir])
-    root, parity, conflict = signed_components(mesh.n_corners, a, b, flip)
-
+    cos_crease = -3.0 if crease_deg is None else float(np.cos(np.radians(crease_deg)))
+    root, parity, conflict = _fans(
+        edges.use_start,
+        edges.use_corners,
+        edges.corner_forward,
+        mesh.corner_vertices,
+        mesh.corner_next,
+        mesh.corner_face,
+        classes.face_class,
+        mesh.face_material,
+        mesh.face_group,
+        mesh.face_smoothing,
+        fn.unit,
+        fn.degenerate,
+        cos_crease,
+    )
     normal, corner_output, n_output, n_fallback = _fan_kernel(
         root,
         parity,
@@ -190,29 +191,39 @@ def _fan_kernel(root, parity, conflict, w, corner_face, unit, degenerate, face_s
     kernel: as array operations this was ~2 s for 3.9 M corners, most of it temporaries.
     """
     n = root.shape[0]
-    fan_sum = np.zeros((n, 3))
+    # Number the fans in corner order (a fan's root is its smallest corner, so it comes
+    # first), so the sums are a compact (fans, 3) array rather than a (corners, 3) one.
+    fan = np.empty(n, np.int64)
+    n_fans = 0
+    for c in range(n):
+        if root[c] == c:
+            fan[c] = n_fans
+            n_fans += 1
+        else:
+            fan[c] = fan[root[c]]
+    fan_sum = np.zeros((n_fans, 3))
     for c in range(n):
         f = corner_face[c]
         s = -w[c] if parity[c] else w[c]
-        r = root[c]
+        r = fan[c]
         fan_sum[r, 0] += s * unit[f, 0]
         fan_sum[r, 1] += s * unit[f, 1]
         fan_sum[r, 2] += s * unit[f, 2]
     normal = np.empty((n, 3))
     output = np.empty(n, np.int64)
-    number = np.full(2 * n, -1, np.int64)  # output vertex of (root, outward sign)
+    number = np.full(2 * n_fans, -1, np.int64)  # output vertex of (fan, outward sign)
     n_output = 0
     n_fallback = 0
     for c in range(n):
         f = corner_face[c]
-        r = root[c]
+        r = fan[c]
         s = -1.0 if parity[c] else 1.0
         x, y, z = s * fan_sum[r, 0], s * fan_sum[r, 1], s * fan_sum[r, 2]
         length = np.sqrt(x * x + y * y + z * z)
         facing = x * unit[f, 0] + y * unit[f, 1] + z * unit[f, 2]
         # Fallbacks, each stated once: an odd cycle around the vertex, a zero mean, or a mean
         # facing away from the corner's own (non-degenerate) face: take the face normal.
-        fallback = conflict[r] or length <= 1e-300 or (not degenerate[f] and facing <= 0.0)
+        fallback = conflict[root[c]] or length <= 1e-300 or (not degenerate[f] and facing <= 0.0)
         if fallback:
             n_fallback += 1
             if degenerate[f]:

@@ -83,7 +83,7 @@ def reference_normals(mesh: PolygonMesh, weights="angle", crease_deg=None):
                     users = good_neighbours(f1, f2)
                     if users is None:
                         continue
-                    (g1, _, a1, _), (g2, _, a2, _) = users
+                    (_, _, a1, _), (_, _, a2, _) = users
                     same_direction = a1 == a2
                     want = -relative[f1] if same_direction else relative[f1]
                     if face_class[f2] == -1:
@@ -133,7 +133,7 @@ def reference_normals(mesh: PolygonMesh, weights="angle", crease_deg=None):
 
     def clean(users):
         """Two corner-edges of one class, distinct faces, smoothing allowed."""
-        (f1, c1, a1, _), (f2, c2, a2, _) = users
+        (f1, _, a1, _), (f2, _, a2, _) = users
         if f1 == f2:
             return False
         same = all(

@@ -38,31 +38,48 @@ def _find(parent, rel, x):
 
 
 @njit(cache=True, nogil=True)
-def _signed_union_find(n, a, b, flip):
-    parent = np.arange(n)
-    rel = np.zeros(n, np.uint8)
-    conflict = np.zeros(n, np.bool_)
-    for i in range(a.shape[0]):
-        ra, pa = _find(parent, rel, a[i])
-        rb, pb = _find(parent, rel, b[i])
-        want = pa ^ pb ^ flip[i]
-        if ra == rb:
-            if want != 0:
-                conflict[ra] = True
-        elif ra < rb:  # the smaller index stays root: the root is the component's first node
-            parent[rb] = ra
-            rel[rb] = want
-            conflict[ra] |= conflict[rb]
-        else:
-            parent[ra] = rb
-            rel[ra] = want
-            conflict[rb] |= conflict[ra]
+def union(parent, rel, conflict, a, b, flip):
+    """Join nodes a and b, whose signs differ when flip is 1; record an odd cycle."""
+    ra, pa = _find(parent, rel, a)
+    rb, pb = _find(parent, rel, b)
+    want = pa ^ pb ^ flip
+    if ra == rb:
+        if want != 0:
+            conflict[ra] = True
+    elif ra < rb:  # the smaller index stays root: the root is the component's first node
+        parent[rb] = ra
+        rel[rb] = want
+        conflict[ra] |= conflict[rb]
+    else:
+        parent[ra] = rb
+        rel[ra] = want
+        conflict[rb] |= conflict[ra]
+
+
+@njit(cache=True, nogil=True)
+def new_forest(n):
+    return np.arange(n), np.zeros(n, np.uint8), np.zeros(n, np.bool_)
+
+
+@njit(cache=True, nogil=True)
+def flatten(parent, rel):
+    """Every node's root and parity to it, (n,) int64 and (n,) uint8."""
+    n = parent.shape[0]
     root = np.empty(n, np.int64)
     parity = np.empty(n, np.uint8)
     for x in range(n):
         r, p = _find(parent, rel, x)
         root[x] = r
         parity[x] = p
+    return root, parity
+
+
+@njit(cache=True, nogil=True)
+def _signed_union_find(n, a, b, flip):
+    parent, rel, conflict = new_forest(n)
+    for i in range(a.shape[0]):
+        union(parent, rel, conflict, a[i], b[i], flip[i])
+    root, parity = flatten(parent, rel)
     return root, parity, conflict
 
 
