@@ -8,9 +8,6 @@ its cycle (a face whose corners merge becomes degenerate, and is reported as suc
 from __future__ import annotations
 
 import numpy as np
-from scipy.sparse import coo_array
-from scipy.sparse.csgraph import connected_components
-from scipy.spatial import cKDTree
 
 from app.mesh import PolygonMesh
 
@@ -24,6 +21,10 @@ def weld(mesh: PolygonMesh, tolerance: float = 0.0) -> PolygonMesh:
     """
     v = mesh.vertices
     if tolerance > 0:
+        from scipy.sparse import coo_array
+        from scipy.sparse.csgraph import connected_components
+        from scipy.spatial import cKDTree
+
         pairs = cKDTree(v).query_pairs(r=tolerance, output_type="ndarray")
         graph = coo_array((np.ones(len(pairs), bool), (pairs[:, 0], pairs[:, 1])), shape=(len(v), len(v)))
         _, label = connected_components(graph, directed=False)

@@ -201,3 +201,33 @@ def test_missing_file_and_unknown_extension(tmp_path):
     (tmp_path / "x.xyz").write_text("")
     with pytest.raises(MeshError, match="unknown extension"):
         load_mesh(tmp_path / "x.xyz")
+
+
+@pytest.mark.parametrize("name", ["spot.obj", "suzanne.obj", "quirks"])
+def test_vectorized_obj_scan_equals_line_reader(tmp_path, name):
+    """The numpy scanner and the line-by-line reader build the same mesh."""
+    from conftest import REAL_MESHES
+
+    from app.meshio import obj
+
+    if name == "quirks":
+        path = tmp_path / "q.obj"
+        path.write_text(QUIRKS)
+    else:
+        path = REAL_MESHES / name
+    raw = path.read_bytes()
+    fast = obj._scan_vectorized(str(path), raw)
+    assert fast is not None  # these files take the vectorized path
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        a = obj._build(str(path), path, fast)
+        b = obj._build(str(path), path, obj._scan_lines(str(path), raw))
+    np.testing.assert_array_equal(a.vertices, b.vertices)
+    np.testing.assert_array_equal(a.face_offsets, b.face_offsets)
+    np.testing.assert_array_equal(a.corner_vertices, b.corner_vertices)
+    for attr in ("face_material", "face_group", "face_smoothing"):
+        np.testing.assert_array_equal(getattr(a, attr), getattr(b, attr))
+    if b.corner_normals is None:
+        assert a.corner_normals is None
+    else:
+        np.testing.assert_array_equal(a.corner_normals, b.corner_normals)
