@@ -168,6 +168,9 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     _normals_parser(sub)
     from app import bench
+    from app.render import command as render_command
+
+    render_command.add_parser(sub)
 
     bench.add_parser(sub)
     return parser

@@ -1,0 +1,116 @@
+"""Normal interpolation on the CPU: the paper's edge quadratic (section 4.2) and the
+triangle and quad fields built from it. This is the reference the shaders are tested
+against; ``shaders/interpolation.glsl`` evaluates the same formulas per fragment.
+
+Along an edge from vertex 0 to vertex 1 with vertex normals n0, n1 and edge vector
+Delta = p1 - p0, the paper's interpolant is
+
+    n(s) = n0 + a s + b s^2,   b = 3 ((n0 + n1) . Delta / Delta^2) Delta,   a = n1 - n0 - b,
+
+equivalently n(s) = (1 - s) n0 + s n1 - s (1 - s) b. On a triangle with barycentric
+coordinates l_i the unique quadratic field whose restriction to every edge is that edge's
+quadratic is N(l) = sum_i l_i n_i - sum_{i<j} l_i l_j b_ij. On a quad with bilinear
+parameters (u, v) the four edge quadratics are blended Coons-style:
+N(u, v) = bilinear(n) - u (1 - u) [(1 - v) b01 + v b32] - v (1 - v) [(1 - u) b03 + u b12].
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def edge_quadratic(n0: np.ndarray, n1: np.ndarray, delta: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The coefficients (a, b) of n(s) = n0 + a s + b s^2 along an edge; shapes (..., 3).
+
+    A zero-length edge has b = 0 (the interpolant is then linear).
+    """
+    d2 = np.einsum("...i,...i->...", delta, delta)
+    k = np.divide(3.0 * np.einsum("...i,...i->...", n0 + n1, delta), d2, out=np.zeros_like(d2), where=d2 > 0)
+    b = k[..., None] * delta
+    return n1 - n0 - b, b
+
+
+def edge_normal(n0, n1, delta, s, mode: str = "quadratic") -> np.ndarray:
+    """(M, 3) unnormalized interpolated normal at parameters s (M,) along one edge."""
+    s = np.asarray(s, dtype=np.float64)[:, None]
+    if mode == "linear":
+        return (1 - s) * n0 + s * n1
+    a, b = edge_quadratic(np.asarray(n0, float), np.asarray(n1, float), np.asarray(delta, float))
+    return n0 + a * s + b * s**2
+
+
+def triangle_normal(bary: np.ndarray, n: np.ndarray, p: np.ndarray, mode: str = "quadratic") -> np.ndarray:
+    """(M, 3) unit normals at barycentric coordinates bary (M, 3) of a triangle with corner
+    normals n (3, 3) and positions p (3, 3)."""
+    out = bary @ n
+    if mode == "quadratic":
+        for i, j in ((0, 1), (1, 2), (2, 0)):
+            _, b = edge_quadratic(n[i], n[j], p[j] - p[i])
+            out = out - (bary[:, i] * bary[:, j])[:, None] * b
+    return _unit(out)
+
+
+def quad_normal(uv: np.ndarray, n: np.ndarray, p: np.ndarray, mode: str = "quadratic") -> np.ndarray:
+    """(M, 3) unit normals at bilinear parameters uv (M, 2) of a quad p0 p1 p2 p3
+    (p0 at (0, 0), p1 at (1, 0), p2 at (1, 1), p3 at (0, 1)) with corner normals n (4, 3)."""
+    u, v = uv[:, :1], uv[:, 1:]
+    out = (1 - u) * (1 - v) * n[0] + u * (1 - v) * n[1] + u * v * n[2] + (1 - u) * v * n[3]
+    if mode == "quadratic":
+        b01 = edge_quadratic(n[0], n[1], p[1] - p[0])[1]
+        b32 = edge_quadratic(n[3], n[2], p[2] - p[3])[1]
+        b03 = edge_quadratic(n[0], n[3], p[3] - p[0])[1]
+        b12 = edge_quadratic(n[1], n[2], p[2] - p[1])[1]
+        out = out - u * (1 - u) * ((1 - v) * b01 + v * b32) - v * (1 - v) * ((1 - u) * b03 + u * b12)
+    return _unit(out)
+
+
+def barycentric(points: np.ndarray, p: np.ndarray) -> np.ndarray:
+    """(M, 3) barycentric coordinates of points (M, 3) in the plane of triangle p (3, 3)."""
+    e1, e2 = p[1] - p[0], p[2] - p[0]
+    d = points - p[0]
+    m = np.array([[e1 @ e1, e1 @ e2], [e1 @ e2, e2 @ e2]])
+    rhs = np.stack([d @ e1, d @ e2], axis=1)
+    st = np.linalg.solve(m, rhs.T).T
+    return np.stack([1 - st[:, 0] - st[:, 1], st[:, 0], st[:, 1]], axis=1)
+
+
+def inverse_bilinear(points: np.ndarray, p: np.ndarray) -> np.ndarray:
+    """(M, 2) parameters (u, v) of points (M, 3) on a planar quad p (4, 3), the inverse of
+    x(u, v) = (1-u)(1-v) p0 + u(1-v) p1 + u v p2 + (1-u) v p3, solved in the quad's plane."""
+    normal = np.cross(p[2] - p[0], p[3] - p[1])
+    normal /= np.linalg.norm(normal)
+    ex = p[1] - p[0]
+    ex = ex - (ex @ normal) * normal
+    ex /= np.linalg.norm(ex)
+    ey = np.cross(normal, ex)
+    q = np.stack([(p - p[0]) @ ex, (p - p[0]) @ ey], axis=1)  # (4, 2)
+    x = np.stack([(points - p[0]) @ ex, (points - p[0]) @ ey], axis=1)
+    e, f, g = q[1] - q[0], q[3] - q[0], q[0] - q[1] + q[2] - q[3]
+    h = x - q[0]
+
+    def cross2(a, b):
+        return a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+
+    k2 = cross2(g, f)
+    k1 = cross2(e, f) + cross2(h, g)
+    k0 = cross2(h, e)
+    if abs(k2) < 1e-12 * max(abs(cross2(e, f)), 1e-300):  # a parallelogram: linear
+        v = -k0 / k1
+    else:
+        disc = np.sqrt(np.maximum(k1 * k1 - 4 * k0 * k2, 0.0))
+        v = (-k1 - disc) / (2 * k2)
+        alt = (-k1 + disc) / (2 * k2)
+        v = np.where((v >= -1e-6) & (v <= 1 + 1e-6), v, alt)
+    denom = e[None, :] + g[None, :] * v[:, None]
+    use_x = np.abs(denom[:, 0]) > np.abs(denom[:, 1])
+    u = np.where(
+        use_x,
+        (h[:, 0] - f[0] * v) / np.where(use_x, denom[:, 0], 1),
+        (h[:, 1] - f[1] * v) / np.where(use_x, 1, denom[:, 1]),
+    )
+    return np.stack([u, v], axis=1)
+
+
+def _unit(v: np.ndarray) -> np.ndarray:
+    norm = np.linalg.norm(v, axis=-1, keepdims=True)
+    return np.divide(v, norm, out=np.zeros_like(v), where=norm > 0)

@@ -1,0 +1,8 @@
+"""Headless rendering with moderngl on EGL: the paper's section 4 per fragment.
+
+The data flows: mesh + corner normals -> :mod:`geometry` (GPU buffers, per-corner
+position, normal and edge vector) -> :mod:`renderer` (programs from ``shaders/``, one
+pass writing beauty, normal and position) -> :mod:`images` (files through OpenImageIO).
+"""
+
+MODES = ("flat", "gouraud", "linear", "quadratic")

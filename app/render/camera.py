@@ -1,0 +1,101 @@
+"""An orbit camera that frames a mesh: view and projection matrices in numpy.
+
+``--view AZ,EL`` in degrees, +y up as in OBJ: AZ = 0, EL = 0 looks along -z from the +z
+side; EL = 90 looks straight down -y. The camera sits on the bounding sphere's axis at the
+distance where the sphere fills the narrower side of the frame.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+FOV_Y_DEG = 30.0
+MARGIN = 1.04
+
+
+@dataclass
+class Camera:
+    """A perspective camera. All matrices (4, 4) float64, row-major (column vectors)."""
+
+    eye: np.ndarray
+    target: np.ndarray
+    up: np.ndarray
+    fov_y_deg: float
+    aspect: float
+    near: float
+    far: float
+
+    @property
+    def view(self) -> np.ndarray:
+        return look_at(self.eye, self.target, self.up)
+
+    @property
+    def projection(self) -> np.ndarray:
+        return perspective(self.fov_y_deg, self.aspect, self.near, self.far)
+
+    @property
+    def view_projection(self) -> np.ndarray:
+        return self.projection @ self.view
+
+    def basis(self) -> np.ndarray:
+        """(3, 3) rows: the camera's right, up and backward (towards the eye) axes in world space."""
+        return self.view[:3, :3]
+
+
+def orbit(centre, radius: float, azimuth_deg: float, elevation_deg: float, aspect: float, zoom: float = 1.0,
+          fov_y_deg: float = FOV_Y_DEG) -> Camera:  # fmt: skip
+    """The camera looking at ``centre`` from direction (AZ, EL) framing a sphere of ``radius``."""
+    az, el = np.radians(azimuth_deg), np.radians(elevation_deg)
+    direction = np.array([np.cos(el) * np.sin(az), np.sin(el), np.cos(el) * np.cos(az)])
+    up = np.array([-np.sin(el) * np.sin(az), np.cos(el), -np.sin(el) * np.cos(az)])  # d direction / d el
+    half = np.radians(fov_y_deg) / 2
+    half_narrow = np.arctan(np.tan(half) * min(aspect, 1.0))
+    radius = max(float(radius), 1e-9)
+    distance = radius * MARGIN / np.sin(half_narrow) / zoom
+    centre = np.asarray(centre, dtype=np.float64)
+    return Camera(
+        eye=centre + distance * direction,
+        target=centre,
+        up=up,
+        fov_y_deg=fov_y_deg,
+        aspect=aspect,
+        near=max(distance - 2.0 * radius, distance * 1e-3),
+        far=distance + 2.0 * radius,
+    )
+
+
+def bounding_sphere(points: np.ndarray) -> tuple[np.ndarray, float]:
+    """Centre of the bounding box and the largest distance from it: ((3,), float)."""
+    lo, hi = points.min(axis=0), points.max(axis=0)
+    centre = (lo + hi) / 2
+    return centre, float(np.sqrt(((points - centre) ** 2).sum(axis=1).max()))
+
+
+def look_at(eye, target, up) -> np.ndarray:
+    f = np.asarray(target, float) - eye
+    f /= np.linalg.norm(f)
+    s = np.cross(f, up)
+    s /= np.linalg.norm(s)
+    u = np.cross(s, f)
+    m = np.eye(4)
+    m[0, :3], m[1, :3], m[2, :3] = s, u, -f
+    m[:3, 3] = -m[:3, :3] @ eye
+    return m
+
+
+def perspective(fov_y_deg: float, aspect: float, near: float, far: float) -> np.ndarray:
+    f = 1.0 / np.tan(np.radians(fov_y_deg) / 2)
+    m = np.zeros((4, 4))
+    m[0, 0] = f / aspect
+    m[1, 1] = f
+    m[2, 2] = (far + near) / (near - far)
+    m[2, 3] = 2 * far * near / (near - far)
+    m[3, 2] = -1.0
+    return m
+
+
+def gl_bytes(m: np.ndarray) -> bytes:
+    """A row-major numpy matrix as the column-major float32 bytes GL expects."""
+    return np.ascontiguousarray(np.asarray(m, dtype=np.float32).T).tobytes()

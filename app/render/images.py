@@ -1,0 +1,76 @@
+"""Image files through OpenImageIO: PNG (8-bit) or EXR (float), written atomically."""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from app.errors import PhongError
+
+FORMATS = {".png": "uint8", ".exr": "float", ".tif": "uint16", ".tiff": "uint16"}
+
+
+def write_image(path: str | Path, pixels: np.ndarray) -> None:
+    """Write (H, W, C) float pixels in [0, 1] (any range for EXR) by the file's extension."""
+    import OpenImageIO as oiio
+
+    path = Path(path)
+    ext = path.suffix.lower()
+    if ext not in FORMATS:
+        raise PhongError(f"{path}: unknown image extension {path.suffix!r}, expected one of {', '.join(FORMATS)}")
+    folder = path.parent if str(path.parent) else Path(".")
+    if not folder.is_dir():
+        raise PhongError(f"{path}: cannot write: folder {folder} does not exist")
+    pixels = np.ascontiguousarray(pixels, dtype=np.float32)
+    h, w, c = pixels.shape
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=ext, dir=folder)
+    os.close(fd)
+    try:
+        out = oiio.ImageOutput.create(tmp)
+        spec = oiio.ImageSpec(w, h, c, FORMATS[ext])
+        if c == 4:
+            spec.alpha_channel = 3
+        if not out or not out.open(tmp, spec):
+            raise PhongError(f"{path}: cannot write: {oiio.geterror() or 'OpenImageIO refused the file'}")
+        data = np.clip(pixels, 0.0, 1.0) if FORMATS[ext] != "float" else pixels
+        ok = out.write_image(data)
+        out.close()
+        if not ok:
+            raise PhongError(f"{path}: cannot write: {out.geterror()}")
+        os.chmod(tmp, 0o644)
+        os.replace(tmp, path)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+        raise
+
+
+def read_image(path: str | Path) -> np.ndarray:
+    """(H, W, C) float32 pixels (8-bit images scaled to [0, 1])."""
+    import OpenImageIO as oiio
+
+    inp = oiio.ImageInput.open(str(path))
+    if not inp:
+        raise PhongError(f"{path}: cannot read image: {oiio.geterror()}")
+    try:
+        pixels = inp.read_image("float")
+    finally:
+        inp.close()
+    if pixels is None:
+        raise PhongError(f"{path}: cannot read image")
+    return np.asarray(pixels, dtype=np.float32)
+
+
+def compare(actual: np.ndarray, reference: np.ndarray, fail: float, warn: float):
+    """OpenImageIO's ImageBufAlgo.compare of two (H, W, C) arrays: its CompareResults
+    (meanerror, rms_error, maxerror, nfail, nwarn)."""
+    import OpenImageIO as oiio
+
+    a = oiio.ImageBuf(np.ascontiguousarray(actual, dtype=np.float32))
+    b = oiio.ImageBuf(np.ascontiguousarray(reference, dtype=np.float32))
+    return oiio.ImageBufAlgo.compare(a, b, fail, warn)

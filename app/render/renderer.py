@@ -1,0 +1,190 @@
+"""The renderer: programs, GPU buffers and one pass that writes beauty, normal and position.
+
+``Renderer`` owns the programs; ``Scene`` owns a mesh's buffers; ``Renderer.draw`` draws a
+scene into whatever framebuffer is bound (the offscreen one here, the window's in the
+viewer), and ``Renderer.render`` does it offscreen and reads the images back.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from app.errors import PhongError
+from app.render import MODES
+from app.render.camera import Camera, gl_bytes
+from app.render.geometry import ShadingGeometry
+from app.render.lights import Rig
+from app.render.shaders import program
+
+PIPELINES = ("phong", "plain")
+
+
+@dataclass
+class Frame:
+    """Rendered images, top row first.
+
+    beauty : (H, W, 4) float32, sRGB-encoded colour with straight alpha, over the background
+    normal : (H, W, 3) float32, world-space unit normal as the mesh orients it, 0 off the mesh
+    position : (H, W, 3) float32, world-space position, 0 off the mesh
+    coverage : (H, W) float32, the fraction of each pixel the mesh covers
+    """
+
+    beauty: np.ndarray
+    normal: np.ndarray
+    position: np.ndarray
+    coverage: np.ndarray
+
+
+class Scene:
+    """A mesh's vertex buffers and vertex arrays for each program."""
+
+    def __init__(self, renderer: Renderer, geometry: ShadingGeometry):
+        ctx = renderer.ctx
+        self.geometry = geometry
+        self.vaos = []  # (pipeline, vao, primitive)
+        layout = [("3f 3f 3f", "in_position", "in_normal", "in_edge")]
+        self._buffers = []
+        for prog, data, primitive in (
+            (renderer.tri, geometry.triangles, "TRIANGLES"),
+            (renderer.quad, geometry.quads, "LINES_ADJACENCY"),
+        ):
+            if len(data):
+                vbo = ctx.buffer(data.tobytes())
+                self._buffers.append(vbo)
+                self.vaos.append(("phong", prog, ctx.vertex_array(prog, [(vbo, *layout[0])]), primitive))
+        if len(geometry.plain):
+            vbo = ctx.buffer(geometry.plain.tobytes())
+            self._buffers.append(vbo)
+            vao = ctx.vertex_array(renderer.plain, [(vbo, "3f 3f", "in_position", "in_normal")])
+            self.vaos.append(("plain", renderer.plain, vao, "TRIANGLES"))
+
+    def release(self):
+        for _, _, vao, _ in self.vaos:
+            vao.release()
+        for b in self._buffers:
+            b.release()
+
+
+class Renderer:
+    """The shading programs on one GL context (the headless one unless given)."""
+
+    def __init__(self, ctx=None):
+        if ctx is None:
+            from app.render.context import gl_context
+
+            ctx = gl_context()
+        self.ctx = ctx
+        self.tri = program(ctx, "phong.vert", "phong.frag", "phong_tri.geom")
+        self.quad = program(ctx, "phong.vert", "phong.frag", "phong_quad.geom", defines={"QUAD": "1"})
+        self.plain = program(ctx, "plain.vert", "plain.frag")
+        self._targets = {}
+
+    def scene(self, geometry: ShadingGeometry) -> Scene:
+        return Scene(self, geometry)
+
+    # ------------------------------------------------------------------ drawing
+    def draw(self, scene: Scene, camera: Camera, mode: str, rig: Rig, pipeline: str = "phong") -> None:
+        """Draw into the bound framebuffer (depth test on, no culling: both sides are lit)."""
+        import moderngl
+
+        if mode not in MODES:
+            raise PhongError(f"unknown mode {mode!r}, expected one of {', '.join(MODES)}")
+        if pipeline not in PIPELINES:
+            raise PhongError(f"unknown pipeline {pipeline!r}, expected one of {', '.join(PIPELINES)}")
+        ctx = self.ctx
+        ctx.enable(moderngl.DEPTH_TEST)
+        ctx.disable(moderngl.CULL_FACE)
+        lights = rig.world_directions(camera.basis())
+        uniforms = {
+            "u_mvp": gl_bytes(camera.view_projection),
+            "u_model": gl_bytes(np.eye(4)),
+            "u_normal_matrix": gl_bytes(np.eye(3)),
+            "u_eye": tuple(camera.eye),
+            "u_mode": MODES.index(mode),
+            "u_light_dir": [tuple(v) for v in lights],
+            "u_light_color": [tuple(c) for c in rig.colors],
+            "u_ambient": tuple(rig.ambient),
+            "u_diffuse": tuple(rig.diffuse),
+            "u_specular": tuple(rig.specular),
+            "u_shininess": float(rig.shininess),
+            "u_exposure": float(rig.exposure),
+        }
+        for kind, prog, vao, primitive in scene.vaos:
+            if kind != pipeline:
+                continue
+            for name, value in uniforms.items():
+                if name not in prog:
+                    continue
+                if isinstance(value, bytes):
+                    prog[name].write(value)
+                else:
+                    prog[name].value = value
+            vao.render(getattr(moderngl, primitive))
+
+    def target(self, size: tuple[int, int], samples: int):
+        """(framebuffer to draw in, single-sample framebuffer to read, resolve pairs),
+        cached per size and sample count. With MSAA each attachment is resolved through a
+        pair of one-attachment framebuffers, so the blit is unambiguous."""
+        key = (size, samples)
+        if key not in self._targets:
+            ctx = self.ctx
+            textures = [ctx.texture(size, 4, dtype="f4") for _ in range(3)]
+            resolve = ctx.framebuffer(color_attachments=textures, depth_attachment=ctx.depth_renderbuffer(size))
+            draw, pairs = resolve, []
+            if samples > 1:
+                buffers = [ctx.renderbuffer(size, 4, samples=samples, dtype="f4") for _ in range(3)]
+                draw = ctx.framebuffer(
+                    color_attachments=buffers, depth_attachment=ctx.depth_renderbuffer(size, samples=samples)
+                )
+                pairs = [
+                    (ctx.framebuffer(color_attachments=[t]), ctx.framebuffer(color_attachments=[b]))
+                    for t, b in zip(textures, buffers, strict=True)
+                ]
+            self._targets[key] = (draw, resolve, pairs)
+        return self._targets[key]
+
+    def render(
+        self,
+        scene: Scene,
+        camera: Camera,
+        mode: str,
+        size: tuple[int, int],
+        rig: Rig | None = None,
+        samples: int = 1,
+        pipeline: str = "phong",
+    ) -> Frame:
+        """Render offscreen and read the three images back."""
+        rig = rig or Rig()
+        max_samples = self.ctx.max_samples
+        if samples < 1 or samples > max_samples:
+            raise PhongError(f"--samples {samples}: expected 1..{max_samples} on this renderer")
+        draw, resolve, pairs = self.target(tuple(size), samples)
+        draw.use()
+        draw.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
+        self.draw(scene, camera, mode, rig, pipeline)
+        for dst, src in pairs:
+            self.ctx.copy_framebuffer(dst, src)
+        return self._read(resolve, size, rig)
+
+    def _read(self, fbo, size, rig: Rig) -> Frame:
+        w, h = size
+        images = []
+        for i in range(3):
+            data = fbo.read(components=4, attachment=i, dtype="f4")
+            images.append(np.frombuffer(data, dtype=np.float32).reshape(h, w, 4)[::-1])
+        beauty, normal, position = images
+        coverage = beauty[..., 3].copy()
+        covered = coverage > 0
+        inv = np.divide(1.0, coverage, out=np.zeros_like(coverage), where=covered)[..., None]
+        rgb = beauty[..., :3] * inv  # un-premultiply the resolved edge pixels
+        bg = np.asarray(rig.background, dtype=np.float32)
+        alpha = coverage + bg[3] * (1 - coverage)
+        mixed = rgb * coverage[..., None] + bg[:3] * bg[3] * (1 - coverage[..., None])
+        rgb = np.divide(mixed, alpha[..., None], out=np.zeros_like(mixed), where=alpha[..., None] > 0)
+        n = normal[..., :3]
+        length = np.linalg.norm(n, axis=2, keepdims=True)
+        n = np.divide(n, length, out=np.zeros_like(n), where=length > 0)
+        pos = position[..., :3] * inv
+        return Frame(np.concatenate([rgb, alpha[..., None]], axis=2), n, pos, coverage)

@@ -1,0 +1,94 @@
+"""GLSL from ``shaders/``: one file per stage, ``#include "file.glsl"`` for shared code.
+
+The loader numbers every source file (``#line N FILE``), so a compile error comes back as
+``shaders/phong.frag:42: error ...`` with the line in the file, not in the expanded
+source.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+from pathlib import Path
+
+from app.errors import PhongError
+
+SHADER_DIR = Path(os.environ.get("PHONG_SHADERS", Path(__file__).resolve().parents[2] / "shaders"))
+_INCLUDE = re.compile(r'^\s*#include\s+"([^"]+)"\s*$')
+# Mesa: "0:12(5): error: ..."; NVIDIA: "0(12) : error C0000: ..."
+_ERROR = re.compile(r"^\s*(?:ERROR:\s*)?(\d+)[:(](\d+)\)?(?:\(\d+\))?\s*:\s*(.*)$")
+
+
+class ShaderError(PhongError):
+    """A shader failed to load or compile; the message names the file and line."""
+
+
+def expand(name: str, defines: dict[str, str] | None = None) -> tuple[str, list[Path]]:
+    """The source of ``shaders/NAME`` with includes expanded, defines added after
+    ``#version``, and ``#line`` markers; and the file of each source-string number."""
+    files: list[Path] = []
+
+    def load(path: Path, stack: tuple[Path, ...]) -> list[str]:
+        if path in stack:
+            raise ShaderError(f"{path}: includes itself (through {' -> '.join(p.name for p in stack)})")
+        try:
+            text = path.read_text()
+        except FileNotFoundError:
+            raise ShaderError(f"{path}: no such shader file") from None
+        files.append(path)
+        index = len(files) - 1
+        out = []
+        for number, line in enumerate(text.splitlines(), 1):
+            m = _INCLUDE.match(line)
+            if m:
+                out += load(path.parent / m.group(1), (*stack, path))
+                out.append(f"#line {number + 1} {index}")
+            elif line.startswith("#version"):
+                if index != 0:
+                    raise ShaderError(f"{path}:{number}: #version in an included file")
+                out.append(line)
+                out += [f"#define {k} {v}" for k, v in (defines or {}).items()]
+                out.append(f"#line {number + 1} {index}")
+            else:
+                out.append(line)
+        if index:
+            return [f"#line 1 {index}", *out]
+        return out
+
+    lines = load(SHADER_DIR / name, ())
+    if not lines or not lines[0].startswith("#version"):
+        raise ShaderError(f"{SHADER_DIR / name}:1: expected '#version 330 core' on the first line")
+    return "\n".join(lines) + "\n", files
+
+
+def program(ctx, vertex: str, fragment: str, geometry: str | None = None, defines: dict | None = None):
+    """Compile and link a program from shader file names; ShaderError names file:line."""
+    import moderngl
+
+    stages = {"vertex_shader": vertex, "fragment_shader": fragment}
+    if geometry:
+        stages["geometry_shader"] = geometry
+    sources, tables = {}, {}
+    for stage, name in stages.items():
+        sources[stage], tables[stage] = expand(name, defines)
+    try:
+        return ctx.program(**sources)
+    except moderngl.Error as exc:
+        raise ShaderError(_locate(str(exc), stages, tables)) from None
+
+
+def _locate(log: str, stages: dict, tables: dict) -> str:
+    """The first error of a compiler log, as 'file:line: message (stage)'."""
+    current = None
+    for line in log.splitlines():
+        for stage in stages:
+            if line.strip() == stage:
+                current = stage
+        m = _ERROR.match(line)
+        if m and current:
+            index, number, message = int(m.group(1)), int(m.group(2)), m.group(3).strip()
+            files = tables[current]
+            where = files[index] if index < len(files) else Path(stages[current])
+            return f"{where}:{number}: {message} ({current.replace('_', ' ')})"
+    first = next((ln for ln in log.splitlines() if ln.strip()), "unknown error")
+    return f"{', '.join(stages.values())}: {first}"

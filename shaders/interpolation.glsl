@@ -1,0 +1,52 @@
+// Normal interpolation: the paper's edge quadratic (section 4.2) and the triangle and
+// quad fields built from it. app/interpolation.py is the CPU reference of these formulas.
+
+// edge_b: b = 3 ((n0 + n1) . d / d^2) d, the s^2 coefficient of n(s) = n0 + a s + b s^2
+// along an edge with end normals n0, n1 and edge vector d = p1 - p0 (object space).
+vec3 edge_b(vec3 n0, vec3 n1, vec3 d) {
+    float d2 = dot(d, d);
+    return d2 > 0.0 ? (3.0 * dot(n0 + n1, d) / d2) * d : vec3(0.0);
+}
+
+// Triangle: N(l) = sum l_i n_i - sum_{i<j} l_i l_j b_ij, the unique quadratic field whose
+// restriction to each edge is that edge's quadratic. linear: the first sum only.
+vec3 triangle_normal(vec3 l, vec3 n0, vec3 n1, vec3 n2, vec3 b01, vec3 b12, vec3 b20, bool quadratic) {
+    vec3 n = l.x * n0 + l.y * n1 + l.z * n2;
+    if (quadratic) {
+        n -= (l.x * l.y) * b01 + (l.y * l.z) * b12 + (l.z * l.x) * b20;
+    }
+    return n;
+}
+
+// Quad p0 p1 p2 p3 at (u, v) = (0,0) (1,0) (1,1) (0,1): bilinear normals (linear), minus the
+// edge quadratics' bulges blended Coons-style (quadratic).
+vec3 quad_normal(vec2 uv, vec3 n0, vec3 n1, vec3 n2, vec3 n3,
+                 vec3 b01, vec3 b32, vec3 b03, vec3 b12, bool quadratic) {
+    float u = uv.x, v = uv.y;
+    vec3 n = mix(mix(n0, n1, u), mix(n3, n2, u), v);
+    if (quadratic) {
+        n -= (u * (1.0 - u)) * mix(b01, b32, v) + (v * (1.0 - v)) * mix(b03, b12, u);
+    }
+    return n;
+}
+
+float cross2(vec2 a, vec2 b) { return a.x * b.y - a.y * b.x; }
+
+// Inverse bilinear map of a point x in the plane of quad q0 q1 q2 q3 (2D coordinates).
+vec2 inverse_bilinear(vec2 x, vec2 q0, vec2 q1, vec2 q2, vec2 q3) {
+    vec2 e = q1 - q0, f = q3 - q0, g = q0 - q1 + q2 - q3, h = x - q0;
+    float k2 = cross2(g, f);
+    float k1 = cross2(e, f) + cross2(h, g);
+    float k0 = cross2(h, e);
+    float v;
+    if (abs(k2) < 1e-6 * abs(cross2(e, f))) {
+        v = -k0 / k1;  // a parallelogram: the map is affine
+    } else {
+        float disc = sqrt(max(k1 * k1 - 4.0 * k0 * k2, 0.0));
+        v = (-k1 - disc) / (2.0 * k2);
+        if (v < -1e-3 || v > 1.0 + 1e-3) v = (-k1 + disc) / (2.0 * k2);
+    }
+    vec2 den = e + g * v;
+    float u = abs(den.x) > abs(den.y) ? (h.x - f.x * v) / den.x : (h.y - f.y * v) / den.y;
+    return vec2(u, v);
+}
