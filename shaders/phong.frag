@@ -1,49 +1,69 @@
 #version 330 core
-// Per-fragment shading: u_mode 0 flat, 1 gouraud, 2 linear (per-fragment Phong), 3 the
-// paper's quadratic interpolation. QUAD is defined for the quad program.
+// Per-fragment shading for one MODE (flat, gouraud, linear, quadratic); QUAD is defined
+// for the quad program. Outputs the colour and the world-space normal and position AOVs.
+#include "modes.glsl"
 #include "interpolation.glsl"
 #include "lighting.glsl"
 in vec3 f_world;
-in vec3 f_weights;
-flat in vec3 f_n[4];
-flat in vec3 f_b[4];
-flat in vec3 f_color[4];
+#if MODE == MODE_FLAT
 flat in vec3 f_face;
-flat in float f_winding;
-#ifdef QUAD
-flat in vec3 f_q[4];
-flat in vec3 f_axis[3];
+#elif defined(QUAD)
+in vec2 f_plane;
+flat in vec4 f_q12;
+flat in vec2 f_q3;
+flat in vec3 f_v[4];
+#else
+in vec3 f_normal;
+#endif
+#if MODE == MODE_GOURAUD && defined(QUAD)
+flat in vec3 f_n[4];
+#elif MODE == MODE_GOURAUD
+in vec3 f_color;
+#endif
+#if MODE == MODE_QUADRATIC && defined(QUAD)
+flat in vec3 f_b[4];
+#elif MODE == MODE_QUADRATIC
+in vec2 f_lambda;
+flat in vec3 f_b[3];
 #endif
 uniform mat3 u_normal_matrix;
 uniform vec3 u_eye;
-uniform int u_mode;
 layout(location = 0) out vec4 out_beauty;
 layout(location = 1) out vec4 out_normal;    // world space, unit, oriented like the mesh
 layout(location = 2) out vec4 out_position;  // world space
 void main() {
-#ifdef QUAD
-    vec3 d = f_weights - f_axis[0];
-    vec2 uv = inverse_bilinear(vec2(dot(d, f_axis[1]), dot(d, f_axis[2])),
-                               f_q[0].xy, f_q[1].xy, f_q[2].xy, f_q[3].xy);
-    uv = clamp(uv, 0.0, 1.0);
-    vec3 n_obj = quad_normal(uv, f_n[0], f_n[1], f_n[2], f_n[3], f_b[0], f_b[1], f_b[2], f_b[3], u_mode == 3);
-    vec4 w4 = vec4((1.0 - uv.x) * (1.0 - uv.y), uv.x * (1.0 - uv.y), uv.x * uv.y, (1.0 - uv.x) * uv.y);
-#else
-    vec3 n_obj = triangle_normal(f_weights, f_n[0], f_n[1], f_n[2], f_b[0], f_b[1], f_b[2], u_mode == 3);
-    vec4 w4 = vec4(f_weights, 0.0);
+#if MODE != MODE_FLAT && defined(QUAD)
+    vec2 uv = clamp(inverse_bilinear(f_plane, vec2(0.0), f_q12.xy, f_q12.zw, f_q3), 0.0, 1.0);
 #endif
-    vec3 n = u_mode == 0 ? f_face : normalize(u_normal_matrix * n_obj);
-    vec3 to_eye = normalize(u_eye - f_world);
-    // two-sided lighting: seen from the side the normals point away from, turn them round
-    bool front = gl_FrontFacing == (f_winding > 0.0);
-    vec3 lit_n = front ? n : -n;
-    vec3 color;
-    if (u_mode == 1) {
-        color = w4.x * f_color[0] + w4.y * f_color[1] + w4.z * f_color[2] + w4.w * f_color[3];
-        if (!front) color = shade(lit_n, to_eye);  // gouraud's corner colours are front-side
-    } else {
-        color = shade(lit_n, to_eye);
-    }
+#if MODE == MODE_FLAT
+    vec3 n = f_face;
+#elif MODE == MODE_GOURAUD && defined(QUAD)
+    vec3 color = mix(mix(f_v[0], f_v[1], uv.x), mix(f_v[3], f_v[2], uv.x), uv.y);
+    vec3 n = normalize(u_normal_matrix * quad_normal(uv, f_n[0], f_n[1], f_n[2], f_n[3],
+                                                     vec3(0.0), vec3(0.0), vec3(0.0), vec3(0.0), false));
+#elif MODE == MODE_GOURAUD
+    vec3 color = f_color;
+    vec3 n = normalize(u_normal_matrix * f_normal);
+#elif defined(QUAD)
+  #if MODE == MODE_QUADRATIC
+    vec3 n_obj = quad_normal(uv, f_v[0], f_v[1], f_v[2], f_v[3], f_b[0], f_b[1], f_b[2], f_b[3], true);
+  #else
+    vec3 n_obj = quad_normal(uv, f_v[0], f_v[1], f_v[2], f_v[3], vec3(0.0), vec3(0.0), vec3(0.0), vec3(0.0), false);
+  #endif
+    vec3 n = normalize(u_normal_matrix * n_obj);
+#else
+    vec3 n_obj = f_normal;  // sum l_i n_i, from the rasterizer
+  #if MODE == MODE_QUADRATIC
+    vec3 l = vec3(1.0 - f_lambda.x - f_lambda.y, f_lambda);
+    n_obj -= (l.x * l.y) * f_b[0] + (l.y * l.z) * f_b[1] + (l.z * l.x) * f_b[2];
+  #endif
+    vec3 n = normalize(u_normal_matrix * n_obj);
+#endif
+#if MODE != MODE_GOURAUD
+    // two-sided lighting: primitives are emitted in the winding of their normals, so the
+    // back face is the side the normals point away from
+    vec3 color = shade(gl_FrontFacing ? n : -n, normalize(u_eye - f_world));
+#endif
     out_beauty = encode(color);
     out_normal = vec4(n, 1.0);
     out_position = vec4(f_world, 1.0);

@@ -1,7 +1,8 @@
 #version 330 core
-// Quads arrive as lines_adjacency (four corners, in face order) and leave as a two-triangle
-// strip; the fragment shader recovers the bilinear parameters from the object-space
-// position, so the quad is shaded as a quad, not as two triangles.
+// Quads arrive as lines_adjacency (four corners in face order) and leave as a two-triangle
+// strip. Every fragment gets its position in the quad's plane, from which the fragment
+// shader inverts the bilinear map: the quad is shaded as a quad, not as two triangles.
+#include "modes.glsl"
 #include "interpolation.glsl"
 #include "lighting.glsl"
 layout(lines_adjacency) in;
@@ -13,54 +14,68 @@ uniform mat4 u_mvp;
 uniform mat4 u_model;
 uniform mat3 u_normal_matrix;
 uniform vec3 u_eye;
-uniform int u_mode;
 out vec3 f_world;
-out vec3 f_weights;            // the object-space position, for the inverse bilinear map
-flat out vec3 f_n[4];
-flat out vec3 f_b[4];          // b01, b32, b03, b12
-flat out vec3 f_color[4];
+#if MODE == MODE_FLAT
 flat out vec3 f_face;
-flat out float f_winding;
-flat out vec3 f_q[4];          // corners in the quad's plane: (x, y, 0)
-flat out vec3 f_axis[3];       // origin and the plane's x and y axes
+#else
+out vec2 f_plane;              // the fragment in the quad's plane (corner 0 at the origin)
+flat out vec4 f_q12;           // corners 1 and 2 in that plane
+flat out vec2 f_q3;            // corner 3
+flat out vec3 f_v[4];          // gouraud: the lit corners; otherwise the corner normals
+#endif
+#if MODE == MODE_GOURAUD
+flat out vec3 f_n[4];          // gouraud: the corner normals, for the normal AOV
+#endif
+#if MODE == MODE_QUADRATIC
+flat out vec3 f_b[4];          // b01, b32, b03, b12
+#endif
 void main() {
     vec3 p[4] = vec3[4](g_position[0], g_position[1], g_position[2], g_position[3]);
     vec3 g = cross(p[2] - p[0], p[3] - p[1]);
-    vec3 nsum = g_normal[0] + g_normal[1] + g_normal[2] + g_normal[3];
-    float winding = dot(g, nsum) < 0.0 ? -1.0 : 1.0;
-    vec3 face = normalize(u_normal_matrix * (winding * g));
+    bool agree = dot(g, g_normal[0] + g_normal[1] + g_normal[2] + g_normal[3]) >= 0.0;
+    // strip 0 1 3 2 covers the quad; reversed (0 3 1 2) when the winding disagrees
+    int strip[4] = agree ? int[4](0, 1, 3, 2) : int[4](0, 3, 1, 2);
     vec3 nrm = normalize(g);
     vec3 ex = p[1] - p[0];
     ex = normalize(ex - dot(ex, nrm) * nrm);
     vec3 ey = cross(nrm, ex);
-    vec3 b[4] = vec3[4](edge_b(g_normal[0], g_normal[1], g_edge[0]),       // 0 -> 1
-                        edge_b(g_normal[3], g_normal[2], -g_edge[2]),      // 3 -> 2
-                        edge_b(g_normal[0], g_normal[3], -g_edge[3]),      // 0 -> 3
-                        edge_b(g_normal[1], g_normal[2], g_edge[1]));      // 1 -> 2
-    vec3 color[4];
-    if (u_mode == 1) {
-        for (int i = 0; i < 4; ++i) {
-            vec3 w = (u_model * vec4(p[i], 1.0)).xyz;
-            color[i] = shade(normalize(u_normal_matrix * g_normal[i]), normalize(u_eye - w));
-        }
+    vec2 q[4];
+    for (int k = 0; k < 4; ++k) q[k] = vec2(dot(p[k] - p[0], ex), dot(p[k] - p[0], ey));
+#if MODE == MODE_FLAT
+    vec3 face = normalize(u_normal_matrix * (agree ? g : -g));
+#elif MODE == MODE_GOURAUD
+    vec3 w0 = (u_model * vec4(p[0], 1.0)).xyz;
+    float side = dot(u_normal_matrix * (agree ? g : -g), u_eye - w0) >= 0.0 ? 1.0 : -1.0;
+    vec3 v[4];
+    for (int k = 0; k < 4; ++k) {
+        vec3 w = (u_model * vec4(p[k], 1.0)).xyz;
+        v[k] = shade(side * normalize(u_normal_matrix * g_normal[k]), normalize(u_eye - w));
     }
-    int strip[4] = int[4](0, 1, 3, 2);
+#else
+    vec3 v[4] = vec3[4](g_normal[0], g_normal[1], g_normal[2], g_normal[3]);
+#endif
+#if MODE == MODE_QUADRATIC
+    vec3 b[4] = vec3[4](edge_b(g_normal[0], g_normal[1], g_edge[0]),    // 0 -> 1
+                        edge_b(g_normal[3], g_normal[2], -g_edge[2]),   // 3 -> 2
+                        edge_b(g_normal[0], g_normal[3], -g_edge[3]),   // 0 -> 3
+                        edge_b(g_normal[1], g_normal[2], g_edge[1]));   // 1 -> 2
+#endif
     for (int s = 0; s < 4; ++s) {
         int i = strip[s];
         f_world = (u_model * vec4(p[i], 1.0)).xyz;
-        f_weights = p[i];
-        for (int k = 0; k < 4; ++k) {
-            f_n[k] = g_normal[k];
-            f_b[k] = b[k];
-            f_color[k] = color[k];
-            vec3 d = p[k] - p[0];
-            f_q[k] = vec3(dot(d, ex), dot(d, ey), 0.0);
-        }
-        f_axis[0] = p[0];
-        f_axis[1] = ex;
-        f_axis[2] = ey;
+#if MODE == MODE_FLAT
         f_face = face;
-        f_winding = winding;
+#else
+        f_plane = q[i];
+        f_q12 = vec4(q[1], q[2]);
+        f_q3 = q[3];
+        for (int k = 0; k < 4; ++k) f_v[k] = v[k];
+#endif
+#if MODE == MODE_QUADRATIC
+        for (int k = 0; k < 4; ++k) f_b[k] = b[k];
+#elif MODE == MODE_GOURAUD
+        for (int k = 0; k < 4; ++k) f_n[k] = g_normal[k];
+#endif
         gl_Position = u_mvp * vec4(p[i], 1.0);
         EmitVertex();
     }

@@ -27,17 +27,30 @@ def add_parser(sub) -> None:
     p.add_argument("--size", default="800x600", metavar="WxH", help="image size in pixels (default 800x600)")
     p.add_argument("--view", default="30,20", metavar="AZ,EL", help="orbit angles in degrees (default 30,20)")
     p.add_argument("--zoom", type=float, default=1.0, help="magnification of the automatic framing")
-    p.add_argument("--normals", choices=("file", "compute"), default=None,
-                   help="use the file's normals (default when it has them) or compute them (the normals engine)")
-    p.add_argument("--weights", choices=("uniform", "area", "angle"), default="angle",
-                   help="face weights when computing normals")
+    p.add_argument(
+        "--normals",
+        choices=("file", "compute"),
+        default=None,
+        help="use the file's normals (default when it has them) or compute them (the normals engine)",
+    )
+    p.add_argument(
+        "--weights", choices=("uniform", "area", "angle"), default="angle", help="face weights when computing normals"
+    )
     p.add_argument("--crease", type=float, default=None, metavar="DEG", help="crease angle when computing normals")
-    p.add_argument("--aov", choices=AOVS, default="beauty",
-                   help="beauty (PNG or EXR, with alpha), or the world-space normal or position (float EXR)")
+    p.add_argument(
+        "--aov",
+        choices=AOVS,
+        default="beauty",
+        help="beauty (PNG or EXR, with alpha), or the world-space normal or position (float EXR)",
+    )
     p.add_argument("--samples", type=int, default=4, help="MSAA samples (default 4; 1 disables)")
-    p.add_argument("--light", action="append", metavar="X,Y,Z:R,G,B",
-                   help="a directional light in camera space (x right, y up, z to the viewer); up to three, "
-                   "replacing the default rig")
+    p.add_argument(
+        "--light",
+        action="append",
+        metavar="X,Y,Z:R,G,B",
+        help="a directional light in camera space (x right, y up, z to the viewer); up to three, "
+        "replacing the default rig",
+    )
     p.add_argument("--diffuse", metavar="R,G,B", help="material albedo")
     p.add_argument("--specular", metavar="R,G,B", help="specular colour")
     p.add_argument("--shininess", type=float, help="Blinn-Phong exponent")

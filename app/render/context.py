@@ -36,8 +36,9 @@ def create_headless_context():
     try:
         ctx = moderngl.create_standalone_context(backend="egl", require=GL_REQUIRE)
     except Exception as exc:  # moderngl raises plain Exception for a missing EGL
-        raise NoContextError(f"no OpenGL {GL_REQUIRE // 100}.{GL_REQUIRE % 100 // 10} context through EGL ({exc}); "
-                             f"{INSTALL_HINT}") from None
+        raise NoContextError(
+            f"no OpenGL {GL_REQUIRE // 100}.{GL_REQUIRE % 100 // 10} context through EGL ({exc}); {INSTALL_HINT}"
+        ) from None
     return ctx
 
 

@@ -44,7 +44,9 @@ def _primitive_vertices(p: np.ndarray, n: np.ndarray, corners: np.ndarray) -> np
     return np.concatenate([pos, n[corners], edge], axis=2).reshape(-1, 9).astype(np.float32)
 
 
-def shading_geometry(mesh: PolygonMesh, corner_normal: np.ndarray, face_sign: np.ndarray | None = None) -> ShadingGeometry:
+def shading_geometry(
+    mesh: PolygonMesh, corner_normal: np.ndarray, face_sign: np.ndarray | None = None
+) -> ShadingGeometry:
     """Build the draw arrays; faces are written in their oriented winding (``face_sign``)."""
     from app.render.camera import bounding_sphere
 

@@ -38,37 +38,40 @@ class Frame:
 
 
 class Scene:
-    """A mesh's vertex buffers and vertex arrays for each program."""
+    """A mesh's vertex buffers, and a vertex array per program that has drawn it."""
 
     def __init__(self, renderer: Renderer, geometry: ShadingGeometry):
         ctx = renderer.ctx
         self.geometry = geometry
-        self.vaos = []  # (pipeline, vao, primitive)
-        layout = [("3f 3f 3f", "in_position", "in_normal", "in_edge")]
-        self._buffers = []
-        for prog, data, primitive in (
-            (renderer.tri, geometry.triangles, "TRIANGLES"),
-            (renderer.quad, geometry.quads, "LINES_ADJACENCY"),
-        ):
+        self.buffers = {}  # primitive -> (vbo, vertex count)
+        for primitive, data in (("tri", geometry.triangles), ("quad", geometry.quads), ("plain", geometry.plain)):
             if len(data):
-                vbo = ctx.buffer(data.tobytes())
-                self._buffers.append(vbo)
-                self.vaos.append(("phong", prog, ctx.vertex_array(prog, [(vbo, *layout[0])]), primitive))
-        if len(geometry.plain):
-            vbo = ctx.buffer(geometry.plain.tobytes())
-            self._buffers.append(vbo)
-            vao = ctx.vertex_array(renderer.plain, [(vbo, "3f 3f", "in_position", "in_normal")])
-            self.vaos.append(("plain", renderer.plain, vao, "TRIANGLES"))
+                self.buffers[primitive] = ctx.buffer(data.tobytes())
+        self._vaos = {}
+
+    def vertex_array(self, primitive: str, prog):
+        key = (primitive, id(prog))
+        if key not in self._vaos:
+            names = ["in_position", "in_normal"] if primitive == "plain" else ["in_position", "in_normal", "in_edge"]
+            # attributes a program does not use (flat shading needs no edges) are skipped
+            layout = " ".join("3f" if n in prog else "3x4" for n in names)
+            content = [(self.buffers[primitive], layout, *[n for n in names if n in prog])]
+            self._vaos[key] = prog.ctx.vertex_array(prog, content)
+        return self._vaos[key]
 
     def release(self):
-        for _, _, vao, _ in self.vaos:
+        for vao in self._vaos.values():
             vao.release()
-        for b in self._buffers:
+        for b in self.buffers.values():
             b.release()
 
 
 class Renderer:
-    """The shading programs on one GL context (the headless one unless given)."""
+    """The shading programs on one GL context (the headless one unless given).
+
+    Each mode of each primitive kind is its own program (``#define MODE``), compiled on
+    first use, so every mode interpolates only what it needs.
+    """
 
     def __init__(self, ctx=None):
         if ctx is None:
@@ -76,17 +79,34 @@ class Renderer:
 
             ctx = gl_context()
         self.ctx = ctx
-        self.tri = program(ctx, "phong.vert", "phong.frag", "phong_tri.geom")
-        self.quad = program(ctx, "phong.vert", "phong.frag", "phong_quad.geom", defines={"QUAD": "1"})
-        self.plain = program(ctx, "plain.vert", "plain.frag")
+        self._programs = {}
         self._targets = {}
+
+    def program(self, primitive: str, mode: str):
+        """The program drawing ``primitive`` ("tri", "quad" or "plain") in ``mode``."""
+        key = (primitive, mode if primitive != "plain" else "linear")
+        if key not in self._programs:
+            if primitive == "plain":
+                prog = program(self.ctx, "plain.vert", "plain.frag")
+            else:
+                defines = {"MODE": str(MODES.index(mode))}
+                if primitive == "quad":
+                    defines["QUAD"] = "1"
+                prog = program(self.ctx, "phong.vert", "phong.frag", f"phong_{primitive}.geom", defines=defines)
+            self._programs[key] = prog
+        return self._programs[key]
 
     def scene(self, geometry: ShadingGeometry) -> Scene:
         return Scene(self, geometry)
 
     # ------------------------------------------------------------------ drawing
     def draw(self, scene: Scene, camera: Camera, mode: str, rig: Rig, pipeline: str = "phong") -> None:
-        """Draw into the bound framebuffer (depth test on, no culling: both sides are lit)."""
+        """Draw into the bound framebuffer (depth test on, no culling: both sides are lit).
+
+        pipeline "phong" draws triangles and quads through the geometry shaders; "plain"
+        draws every face fanned into triangles with the cheapest per-fragment linear Phong
+        (no geometry shader), the baseline of the render benchmark.
+        """
         import moderngl
 
         if mode not in MODES:
@@ -102,7 +122,6 @@ class Renderer:
             "u_model": gl_bytes(np.eye(4)),
             "u_normal_matrix": gl_bytes(np.eye(3)),
             "u_eye": tuple(camera.eye),
-            "u_mode": MODES.index(mode),
             "u_light_dir": [tuple(v) for v in lights],
             "u_light_color": [tuple(c) for c in rig.colors],
             "u_ambient": tuple(rig.ambient),
@@ -111,9 +130,11 @@ class Renderer:
             "u_shininess": float(rig.shininess),
             "u_exposure": float(rig.exposure),
         }
-        for kind, prog, vao, primitive in scene.vaos:
-            if kind != pipeline:
+        kinds = ["plain"] if pipeline == "plain" else ["tri", "quad"]
+        for primitive in kinds:
+            if primitive not in scene.buffers:
                 continue
+            prog = self.program(primitive, mode)
             for name, value in uniforms.items():
                 if name not in prog:
                     continue
@@ -121,7 +142,8 @@ class Renderer:
                     prog[name].write(value)
                 else:
                     prog[name].value = value
-            vao.render(getattr(moderngl, primitive))
+            vao = scene.vertex_array(primitive, prog)
+            vao.render(moderngl.LINES_ADJACENCY if primitive == "quad" else moderngl.TRIANGLES)
 
     def target(self, size: tuple[int, int], samples: int):
         """(framebuffer to draw in, single-sample framebuffer to read, resolve pairs),

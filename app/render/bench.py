@@ -1,0 +1,92 @@
+"""``phong-revisited bench render``: the cost of quadratic interpolation per pixel.
+
+One scene (an icosphere of 20,480 faces filling the frame, the default three lights),
+drawn with the cheapest per-fragment Phong pipeline (no geometry shader, normals
+interpolated by the rasterizer), with ``linear`` and with ``quadratic``, interleaved
+round by round; the median milliseconds per frame of each and the ratio.
+"""
+
+from __future__ import annotations
+
+import json
+import statistics
+import time
+
+import numpy as np
+
+ROUNDS = 9
+FRAMES_PER_ROUND = 3
+
+
+def add_parser(bsub) -> None:
+    p = bsub.add_parser("render", help="frame time of quadratic vs linear shading")
+    p.add_argument("--size", default="1280x960", metavar="WxH", help="frame size (default 1280x960)")
+    p.add_argument("--rounds", type=int, default=ROUNDS, help=f"interleaved rounds (default {ROUNDS})")
+    p.add_argument("--frames", type=int, default=FRAMES_PER_ROUND, help="frames per mode per round")
+    p.add_argument("--subdivisions", type=int, default=5, help="icosphere subdivisions (5: 20,480 faces)")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(run=run)
+
+
+def run(args) -> int:
+    import trimesh
+
+    from app.mesh import PolygonMesh
+    from app.normals import compute_normals
+    from app.render.camera import orbit
+    from app.render.command import parse_size
+    from app.render.context import renderer_name
+    from app.render.geometry import shading_geometry
+    from app.render.lights import Rig
+    from app.render.renderer import Renderer
+
+    size = parse_size(args.size)
+    sphere = trimesh.creation.icosphere(subdivisions=args.subdivisions)
+    mesh = PolygonMesh.from_faces(np.array(sphere.vertices), np.array(sphere.faces))
+    r = compute_normals(mesh)
+    renderer = Renderer()
+    scene = renderer.scene(shading_geometry(mesh, r.corner_normal, r.face_sign))
+    g = scene.geometry
+    camera = orbit(g.centre, g.radius, 30, 20, size[0] / size[1])
+    rig = Rig()
+    ctx = renderer.ctx
+    fbo = ctx.framebuffer(color_attachments=[ctx.renderbuffer(size, 4)], depth_attachment=ctx.depth_renderbuffer(size))
+    modes = {"plain_linear": ("plain", "linear"), "linear": ("phong", "linear"), "quadratic": ("phong", "quadratic")}
+
+    def frame_ms(pipeline, mode):
+        fbo.use()
+        renderer.draw(scene, camera, mode, rig, pipeline)  # warm: compiles the variant
+        ctx.finish()
+        t0 = time.perf_counter()
+        for _ in range(args.frames):
+            fbo.clear(0, 0, 0, 0, depth=1.0)
+            renderer.draw(scene, camera, mode, rig, pipeline)
+        ctx.finish()
+        return (time.perf_counter() - t0) * 1000 / args.frames
+
+    samples = {name: [] for name in modes}
+    for _ in range(args.rounds):
+        for name, (pipeline, mode) in modes.items():
+            samples[name].append(frame_ms(pipeline, mode))
+    medians = {name: statistics.median(v) for name, v in samples.items()}
+    coverage = float(np.mean(renderer.render(scene, camera, "linear", size, rig).coverage))
+    result = {
+        "renderer": renderer_name(ctx),
+        "size": f"{size[0]}x{size[1]}",
+        "faces": mesh.n_faces,
+        "coverage": coverage,
+        "modes": {k: round(v, 3) for k, v in medians.items()},
+        "ratio_quadratic_to_plain_linear": medians["quadratic"] / medians["plain_linear"],
+        "ratio_quadratic_to_linear": medians["quadratic"] / medians["linear"],
+    }
+    if args.json:
+        print(json.dumps(result, indent=2))
+    else:
+        print(
+            f"renderer {result['renderer']}, {result['size']}, {mesh.n_faces} faces, {coverage:.0%} of pixels covered"
+        )
+        for k, v in medians.items():
+            print(f"  {k:>13}: {v:8.2f} ms/frame")
+        print(f"  quadratic / plain linear: {result['ratio_quadratic_to_plain_linear']:.3f}")
+        print(f"  quadratic / linear (same pipeline): {result['ratio_quadratic_to_linear']:.3f}")
+    return 0
