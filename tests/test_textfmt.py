@@ -26,6 +26,6 @@ def test_fixed_lines_equal_python_formatting():
     got = textfmt.fixed_lines("vn ", values, 6).decode().splitlines()
     for row, line in zip(values, got, strict=True):
         # the same numbers to 6 decimals; '-0.000000' is written as '0.000000'
-        want = ["%.6f" % x for x in row]
+        want = [f"{x:.6f}" for x in row]
         want = [w.replace("-0.000000", "0.000000") for w in want]
         assert line == "vn " + " ".join(want)
