@@ -14,3 +14,11 @@ def renderer():
     from render_helpers import make_renderer
 
     return make_renderer()
+
+
+def pytest_addoption(parser):
+    parser.addoption(
+        "--regenerate-references",
+        action="store_true",
+        help="rewrite the pixel-diff reference images in tests/references from the current renderer",
+    )

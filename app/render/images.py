@@ -1,4 +1,8 @@
-"""Image files through OpenImageIO: PNG (8-bit) or EXR (float), written atomically."""
+"""Image files through OpenImageIO: PNG (8-bit) or EXR (float), written atomically.
+
+Pixels in memory have straight (unassociated) alpha, as PNG stores them; OpenImageIO is told
+so both ways, or it would premultiply on read and divide on write.
+"""
 
 from __future__ import annotations
 
@@ -33,6 +37,7 @@ def write_image(path: str | Path, pixels: np.ndarray) -> None:
         spec = oiio.ImageSpec(w, h, c, FORMATS[ext])
         if c == 4:
             spec.alpha_channel = 3
+            spec.attribute("oiio:UnassociatedAlpha", 1)  # our pixels are straight, as PNG stores them
         if not out or not out.open(tmp, spec):
             raise PhongError(f"{path}: cannot write: {oiio.geterror() or 'OpenImageIO refused the file'}")
         data = np.clip(pixels, 0.0, 1.0) if FORMATS[ext] != "float" else pixels
@@ -54,7 +59,9 @@ def read_image(path: str | Path) -> np.ndarray:
     """(H, W, C) float32 pixels (8-bit images scaled to [0, 1])."""
     import OpenImageIO as oiio
 
-    inp = oiio.ImageInput.open(str(path))
+    config = oiio.ImageSpec()
+    config.attribute("oiio:UnassociatedAlpha", 1)  # keep straight alpha as stored, no premultiply
+    inp = oiio.ImageInput.open(str(path), config)
     if not inp:
         raise PhongError(f"{path}: cannot read image: {oiio.geterror()}")
     try:

@@ -1,8 +1,10 @@
 """GLSL from ``shaders/``: one file per stage, ``#include "file.glsl"`` for shared code.
 
-The loader numbers every source file (``#line N FILE``), so a compile error comes back as
+The loader renumbers lines with ``#line``, so a compile error comes back as
 ``shaders/phong.frag:42: error ...`` with the line in the file, not in the expanded
-source.
+source. File k's lines are numbered from k * LINE_BASE: drivers disagree about when a
+``#line``'s source-string number takes effect (Mesa reports the old one for the next
+line's errors), but all honour the line number itself.
 """
 
 from __future__ import annotations
@@ -14,6 +16,7 @@ from pathlib import Path
 from app.errors import PhongError
 
 SHADER_DIR = Path(os.environ.get("PHONG_SHADERS", Path(__file__).resolve().parents[2] / "shaders"))
+LINE_BASE = 100000
 _INCLUDE = re.compile(r'^\s*#include\s+"([^"]+)"\s*$')
 # Mesa: "0:12(5): error: ..."; NVIDIA: "0(12) : error C0000: ..."
 _ERROR = re.compile(r"^\s*(?:ERROR:\s*)?(\d+)[:(](\d+)\)?(?:\(\d+\))?\s*:\s*(.*)$")
@@ -42,17 +45,17 @@ def expand(name: str, defines: dict[str, str] | None = None) -> tuple[str, list[
             m = _INCLUDE.match(line)
             if m:
                 out += load(path.parent / m.group(1), (*stack, path))
-                out.append(f"#line {number + 1} {index}")
+                out.append(f"#line {index * LINE_BASE + number + 1}")
             elif line.startswith("#version"):
                 if index != 0:
                     raise ShaderError(f"{path}:{number}: #version in an included file")
                 out.append(line)
                 out += [f"#define {k} {v}" for k, v in (defines or {}).items()]
-                out.append(f"#line {number + 1} {index}")
+                out.append(f"#line {index * LINE_BASE + number + 1}")
             else:
                 out.append(line)
         if index:
-            return [f"#line 1 {index}", *out]
+            return [f"#line {index * LINE_BASE + 1}", *out]
         return out
 
     lines = load(SHADER_DIR / name, ())
@@ -86,7 +89,8 @@ def _locate(log: str, stages: dict, tables: dict) -> str:
                 current = stage
         m = _ERROR.match(line)
         if m and current:
-            index, number, message = int(m.group(1)), int(m.group(2)), m.group(3).strip()
+            index, number = divmod(int(m.group(2)), LINE_BASE)
+            message = m.group(3).strip()
             files = tables[current]
             where = files[index] if index < len(files) else Path(stages[current])
             return f"{where}:{number}: {message} ({current.replace('_', ' ')})"

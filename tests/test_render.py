@@ -1,0 +1,137 @@
+"""The renderer's contract beyond the formulas: both sides lit, AOVs oriented like the
+mesh, MSAA, shader errors with file and line, bad input as clear errors."""
+
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from conftest import REAL_MESHES, ROOT
+from render_helpers import render, unit
+
+from app.errors import PhongError
+from app.mesh import PolygonMesh
+from app.render import shaders
+from app.render.images import read_image
+
+QUAD = np.array([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0]])
+
+
+def test_both_sides_are_lit_and_the_normal_aov_keeps_the_mesh_orientation(renderer):
+    """Seen from behind, an open sheet is lit (two-sided), but the normal AOV still points
+    the way the mesh's normals do, away from the camera."""
+    mesh = PolygonMesh.from_faces(QUAD, [[0, 1, 2, 3]])
+    normals = np.tile([0.0, 0.0, 1.0], (4, 1))
+    front = render(renderer, mesh, normals, "linear", view=(0, 0))
+    back = render(renderer, mesh, normals, "linear", view=(180, 0))
+    for frame in (front, back):
+        m = frame.coverage == 1
+        assert m.sum() > 1000
+        assert frame.beauty[m][:, :3].mean() > 0.2  # lit, not black
+        np.testing.assert_allclose(frame.normal[m], [[0, 0, 1]] * int(m.sum()), atol=1e-5)
+
+
+def test_background_is_transparent_and_aovs_are_zero_off_the_mesh(renderer):
+    mesh = PolygonMesh.from_faces(QUAD, [[0, 1, 2, 3]])
+    frame = render(renderer, mesh, np.tile([0.0, 0.0, 1.0], (4, 1)), "quadratic", view=(30, 20))
+    off = frame.coverage == 0
+    assert off.sum() > 1000
+    assert (frame.beauty[off] == 0).all() and (frame.normal[off] == 0).all() and (frame.position[off] == 0).all()
+
+
+def test_msaa_gives_fractional_coverage_only_at_edges(renderer):
+    mesh = PolygonMesh.from_faces(QUAD, [[0, 1, 2, 3]])
+    frame = render(renderer, mesh, np.tile([0.0, 0.0, 1.0], (4, 1)), "flat", view=(30, 20), samples=4)
+    partial = (frame.coverage > 0) & (frame.coverage < 1)
+    assert 0 < partial.sum() < 0.1 * (frame.coverage > 0).sum()
+    # resolved edge pixels still carry unit normals and un-premultiplied positions
+    n = frame.normal[partial]
+    np.testing.assert_allclose(np.linalg.norm(n, axis=1), 1, atol=1e-5)
+    assert np.abs(frame.position[partial][:, 2]).max() < 1e-4
+
+
+def test_flat_mode_uses_the_face_normal(renderer):
+    mesh = PolygonMesh.from_faces(QUAD, [[0, 1, 2, 3]])
+    normals = unit([[0.5, 0, 1], [-0.5, 0, 1], [0, 0.5, 1], [0, -0.5, 1]])
+    frame = render(renderer, mesh, normals, "flat")
+    m = frame.coverage == 1
+    np.testing.assert_allclose(frame.normal[m], [[0, 0, 1]] * int(m.sum()), atol=1e-5)
+
+
+def test_polygons_with_many_corners_are_drawn(renderer):
+    t = np.linspace(0, 2 * np.pi, 7, endpoint=False)
+    hexagon = np.stack([np.cos(t), np.sin(t), np.zeros_like(t)], axis=1)
+    mesh = PolygonMesh.from_faces(hexagon, [list(range(7))])
+    frame = render(renderer, mesh, np.tile([0.0, 0.0, 1.0], (7, 1)), "quadratic")
+    area = (frame.coverage > 0.5).mean()
+    assert 0.3 < area < 0.9
+
+
+def test_unknown_mode_is_an_error(renderer):
+    mesh = PolygonMesh.from_faces(QUAD, [[0, 1, 2, 3]])
+    with pytest.raises(PhongError, match="unknown mode 'phong'"):
+        render(renderer, mesh, np.tile([0.0, 0.0, 1.0], (4, 1)), "phong")
+
+
+def test_shader_compile_error_names_the_file_and_line(renderer, tmp_path, monkeypatch):
+    (tmp_path / "lib.glsl").write_text("// a library\nfloat f(float x) { return x * undefined_name; }\n")
+    (tmp_path / "bad.frag").write_text(
+        '#version 330 core\n#include "lib.glsl"\nout vec4 c;\nvoid main() { c = vec4(f(1.0)); }\n'
+    )
+    (tmp_path / "ok.vert").write_text("#version 330 core\nvoid main() { gl_Position = vec4(0.0); }\n")
+    monkeypatch.setattr(shaders, "SHADER_DIR", tmp_path)
+    with pytest.raises(shaders.ShaderError) as info:
+        shaders.program(renderer.ctx, "ok.vert", "bad.frag")
+    message = str(info.value)
+    assert message.startswith(f"{tmp_path / 'lib.glsl'}:2: error")
+    assert "undefined_name" in message and "fragment shader" in message
+
+
+def test_missing_shader_file_is_named(tmp_path, monkeypatch):
+    monkeypatch.setattr(shaders, "SHADER_DIR", tmp_path)
+    with pytest.raises(shaders.ShaderError, match="no such shader file"):
+        shaders.expand("nope.frag")
+
+
+def run(*args):
+    return subprocess.run([sys.executable, "-m", "app", *map(str, args)], capture_output=True, text=True, cwd=ROOT)
+
+
+def test_render_command_writes_png_with_alpha_and_exr_aovs(tmp_path):
+    src = REAL_MESHES / "cube4-shuffled.off"
+    p = run("render", src, "-o", tmp_path / "c.png", "--size", "160x120", "--mode", "quadratic")
+    assert p.returncode == 0, p.stderr
+    img = read_image(tmp_path / "c.png")
+    assert img.shape == (120, 160, 4) and img[0, 0, 3] == 0 and img[60, 80, 3] == 1
+    p = run("render", src, "-o", tmp_path / "n.exr", "--size", "160x120", "--aov", "normal", "--samples", "1")
+    assert p.returncode == 0, p.stderr
+    n = read_image(tmp_path / "n.exr")
+    covered = np.linalg.norm(n, axis=2) > 0.5
+    np.testing.assert_allclose(np.linalg.norm(n[covered], axis=1), 1, atol=1e-5)
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--mode", "phong"], "--mode 'phong': expected one of flat, gouraud, linear, quadratic"),
+        (["--size", "big"], "--size 'big': expected WIDTHxHEIGHT"),
+        (["--size", "0x10"], "expected each side between 1 and 16384"),
+        (["--view", "1,2,3"], "--view '1,2,3': expected 2 comma-separated"),
+        (["--aov", "normal"], "the normal AOV is float data, expected an .exr file"),
+        (["--light", "1,1"], "expected 'x,y,z:r,g,b'"),
+        (["--samples", "1000"], "--samples 1000: expected 1.."),
+    ],
+)
+def test_render_bad_options(tmp_path, args, message):
+    p = run("render", REAL_MESHES / "cube4-shuffled.off", "-o", tmp_path / "x.png", "--size", "64x48", *args)
+    assert p.returncode == 2 and message in p.stderr and "Traceback" not in p.stderr, p.stderr
+    assert not (tmp_path / "x.png").exists()
+
+
+def test_render_bad_meshes(tmp_path):
+    (tmp_path / "empty.obj").write_text("v 0 0 0\nv 1 0 0\n")
+    for src, message in ((tmp_path / "empty.obj", "no faces"), (tmp_path / "missing.obj", "no such file")):
+        p = run("render", src, "-o", tmp_path / "x.png")
+        assert p.returncode == 2 and message in p.stderr and "Traceback" not in p.stderr
+    p = run("render", REAL_MESHES / "cube4-shuffled.off", "-o", tmp_path / "x.png", "--normals", "file")
+    assert p.returncode == 2 and "has no normals" in p.stderr
