@@ -171,6 +171,9 @@ def build_parser() -> argparse.ArgumentParser:
     from app.render import command as render_command
 
     render_command.add_parser(sub)
+    from app import plates
+
+    plates.add_parser(sub)
 
     bench.add_parser(sub)
     return parser

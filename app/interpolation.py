@@ -1,6 +1,7 @@
-"""Normal interpolation on the CPU: the paper's edge quadratic (section 4.2) and the
-triangle and quad fields built from it. This is the reference the shaders are tested
-against; ``shaders/interpolation.glsl`` evaluates the same formulas per fragment.
+"""Normal interpolation on the CPU: the paper's edge quadratic (section 4.2), the triangle
+and quad fields built from it, and the PN-triangle normals of Vlachos et al. (2001) as the
+peer. This is the reference the shaders are tested against; ``shaders/interpolation.glsl``
+evaluates the same formulas per fragment.
 
 Along an edge from vertex 0 to vertex 1 with vertex normals n0, n1 and edge vector
 Delta = p1 - p0, the paper's interpolant is
@@ -12,11 +13,16 @@ coordinates l_i the unique quadratic field whose restriction to every edge is th
 quadratic is N(l) = sum_i l_i n_i - sum_{i<j} l_i l_j b_ij. On a quad with bilinear
 parameters (u, v) the four edge quadratics are blended Coons-style:
 N(u, v) = bilinear(n) - u (1 - u) [(1 - v) b01 + v b32] - v (1 - v) [(1 - u) b03 + u b12].
+
+Shapes: the per-face arrays n, p may carry leading batch dimensions (..., k, 3) for k
+corners; the parameters are (S, 3) or (S, 2) and results (..., S, 3).
 """
 
 from __future__ import annotations
 
 import numpy as np
+
+TRIANGLE_EDGES = ((0, 1), (1, 2), (2, 0))
 
 
 def edge_quadratic(n0: np.ndarray, n1: np.ndarray, delta: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -39,28 +45,53 @@ def edge_normal(n0, n1, delta, s, mode: str = "quadratic") -> np.ndarray:
     return n0 + a * s + b * s**2
 
 
+def _edge_b(n, p, i, j):
+    return edge_quadratic(n[..., i, :], n[..., j, :], p[..., j, :] - p[..., i, :])[1][..., None, :]
+
+
 def triangle_normal(bary: np.ndarray, n: np.ndarray, p: np.ndarray, mode: str = "quadratic") -> np.ndarray:
-    """(M, 3) unit normals at barycentric coordinates bary (M, 3) of a triangle with corner
-    normals n (3, 3) and positions p (3, 3)."""
-    out = bary @ n
+    """Unit normals at barycentric coordinates bary (S, 3) of triangle(s) with corner
+    normals n (..., 3, 3) and positions p (..., 3, 3): (..., S, 3).
+
+    mode: "linear", "quadratic" (the paper) or "pn" (PN triangles, :func:`pn_normal`)."""
+    if mode == "pn":
+        return pn_normal(bary, n, p)
+    out = np.einsum("sk,...kd->...sd", bary, n)
     if mode == "quadratic":
-        for i, j in ((0, 1), (1, 2), (2, 0)):
-            _, b = edge_quadratic(n[i], n[j], p[j] - p[i])
-            out = out - (bary[:, i] * bary[:, j])[:, None] * b
+        for i, j in TRIANGLE_EDGES:
+            out = out - (bary[:, i] * bary[:, j])[:, None] * _edge_b(n, p, i, j)
+    return _unit(out)
+
+
+def pn_normal(bary: np.ndarray, n: np.ndarray, p: np.ndarray) -> np.ndarray:
+    """The quadratic normals of curved PN triangles (Vlachos, Peters, Boyd, Mitchell 2001).
+
+    Mid-edge normal h_ij = n_i + n_j - v_ij (p_j - p_i), v_ij = 2 (p_j - p_i).(n_i + n_j) /
+    |p_j - p_i|^2, normalized: the average normal reflected in the plane perpendicular to
+    the edge. The field blends corner and mid-edge normals as a quadratic Bezier triangle,
+    sum_i l_i^2 n_i + 2 sum_{i<j} l_i l_j h_ij, normalized. (The original paper writes the
+    patch with unit coefficients on the mixed terms; the Bezier form is used here.)
+    """
+    out = np.einsum("sk,...kd->...sd", bary**2, n)
+    for i, j in TRIANGLE_EDGES:
+        d = p[..., j, :] - p[..., i, :]
+        s = n[..., i, :] + n[..., j, :]
+        d2 = np.einsum("...i,...i->...", d, d)
+        v = np.divide(2.0 * np.einsum("...i,...i->...", d, s), d2, out=np.zeros_like(d2), where=d2 > 0)
+        h = _unit(s - v[..., None] * d)
+        out = out + (2.0 * bary[:, i] * bary[:, j])[:, None] * h[..., None, :]
     return _unit(out)
 
 
 def quad_normal(uv: np.ndarray, n: np.ndarray, p: np.ndarray, mode: str = "quadratic") -> np.ndarray:
-    """(M, 3) unit normals at bilinear parameters uv (M, 2) of a quad p0 p1 p2 p3
-    (p0 at (0, 0), p1 at (1, 0), p2 at (1, 1), p3 at (0, 1)) with corner normals n (4, 3)."""
+    """Unit normals at bilinear parameters uv (S, 2) of quad(s) p0 p1 p2 p3 (p0 at (0, 0),
+    p1 at (1, 0), p2 at (1, 1), p3 at (0, 1)) with corner normals n (..., 4, 3): (..., S, 3)."""
     u, v = uv[:, :1], uv[:, 1:]
-    out = (1 - u) * (1 - v) * n[0] + u * (1 - v) * n[1] + u * v * n[2] + (1 - u) * v * n[3]
+    w = np.concatenate([(1 - u) * (1 - v), u * (1 - v), u * v, (1 - u) * v], axis=1)  # (S, 4)
+    out = np.einsum("sk,...kd->...sd", w, n)
     if mode == "quadratic":
-        b01 = edge_quadratic(n[0], n[1], p[1] - p[0])[1]
-        b32 = edge_quadratic(n[3], n[2], p[2] - p[3])[1]
-        b03 = edge_quadratic(n[0], n[3], p[3] - p[0])[1]
-        b12 = edge_quadratic(n[1], n[2], p[2] - p[1])[1]
-        out = out - u * (1 - u) * ((1 - v) * b01 + v * b32) - v * (1 - v) * ((1 - u) * b03 + u * b12)
+        b01, b32, b03, b12 = (_edge_b(n, p, i, j) for i, j in ((0, 1), (3, 2), (0, 3), (1, 2)))
+        out = out - (u * (1 - u)) * ((1 - v) * b01 + v * b32) - (v * (1 - v)) * ((1 - u) * b03 + u * b12)
     return _unit(out)
 
 
@@ -94,21 +125,31 @@ def inverse_bilinear(points: np.ndarray, p: np.ndarray) -> np.ndarray:
     k2 = cross2(g, f)
     k1 = cross2(e, f) + cross2(h, g)
     k0 = cross2(h, e)
-    if abs(k2) < 1e-12 * max(abs(cross2(e, f)), 1e-300):  # a parallelogram: linear
+    if abs(k2) < 1e-12 * max(abs(cross2(e, f)), 1e-300):  # a parallelogram: the map is affine
         v = -k0 / k1
     else:
         disc = np.sqrt(np.maximum(k1 * k1 - 4 * k0 * k2, 0.0))
         v = (-k1 - disc) / (2 * k2)
         alt = (-k1 + disc) / (2 * k2)
         v = np.where((v >= -1e-6) & (v <= 1 + 1e-6), v, alt)
-    denom = e[None, :] + g[None, :] * v[:, None]
-    use_x = np.abs(denom[:, 0]) > np.abs(denom[:, 1])
-    u = np.where(
-        use_x,
-        (h[:, 0] - f[0] * v) / np.where(use_x, denom[:, 0], 1),
-        (h[:, 1] - f[1] * v) / np.where(use_x, 1, denom[:, 1]),
-    )
+    den = e[None, :] + g[None, :] * v[:, None]
+    use_x = np.abs(den[:, 0]) > np.abs(den[:, 1])
+    num = np.where(use_x, h[:, 0] - f[0] * v, h[:, 1] - f[1] * v)
+    u = num / np.where(use_x, den[:, 0], den[:, 1])
     return np.stack([u, v], axis=1)
+
+
+def triangle_lattice(k: int) -> np.ndarray:
+    """(S, 3) barycentric coordinates of the points (i, j, k - i - j) / k."""
+    pts = [(i, j, k - i - j) for i in range(k + 1) for j in range(k + 1 - i)]
+    return np.array(pts, dtype=np.float64) / k
+
+
+def square_lattice(k: int) -> np.ndarray:
+    """(S, 2) the (k + 1)^2 grid of (u, v) in [0, 1]^2."""
+    t = np.linspace(0.0, 1.0, k + 1)
+    u, v = np.meshgrid(t, t, indexing="ij")
+    return np.stack([u.ravel(), v.ravel()], axis=1)
 
 
 def _unit(v: np.ndarray) -> np.ndarray:

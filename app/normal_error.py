@@ -1,0 +1,141 @@
+"""The normal-error table: how far interpolated normals are from the exact ones.
+
+For each smooth surface of :mod:`app.surfaces`, at several resolutions, the coarse mesh's
+corner normals (exact, or the normals engine's) are interpolated inside every face at a
+dense lattice of the face's own parameters (barycentric on triangles, bilinear on quads),
+linearly, quadratically (the paper), and with PN triangles (the peer), and compared with
+the exact surface normal at the same parameters.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from app.interpolation import quad_normal, square_lattice, triangle_lattice, triangle_normal
+from app.normals import compute_normals
+from app.surfaces import Surface, all_surfaces, tessellate, unwrap_params
+
+RESOLUTIONS = (1, 2, 4, 8)
+#: finer linear meshes tried when asking how much finer linear must be to match quadratic
+FINER = (1, 2, 4, 8, 16, 32, 64, 128)
+LATTICE = 8
+
+
+@dataclass
+class Row:
+    surface: str
+    faces: str  # "tri" or "quad"
+    segments: int  # cells along u
+    method: str  # linear, quadratic, pn
+    normals: str  # exact, engine
+    mean_deg: float
+    max_deg: float
+
+    COLUMNS = ("surface", "faces", "segments", "method", "normals", "mean_deg", "max_deg")
+
+    def as_tuple(self):
+        return (self.surface, self.faces, self.segments, self.method, self.normals, self.mean_deg, self.max_deg)
+
+
+def corner_normals(sampled, source: str) -> np.ndarray:
+    """(C, 3) the mesh's corner normals: the exact ones or the normals engine's."""
+    exact = sampled.normals[sampled.mesh.corner_vertices]
+    if source == "exact":
+        return exact
+    r = compute_normals(sampled.mesh)
+    n = r.corner_normal
+    # the engine may choose the other orientation for an open surface: compare like with like
+    if np.einsum("ij,ij->i", n, exact).sum() < 0:
+        n = -n
+    return n
+
+
+def angular_errors(surface: Surface, resolution: int, triangles: bool, method: str, source: str) -> np.ndarray:
+    """(F * S,) angle in degrees between interpolated and exact normals at the lattice."""
+    nu, nv = resolution * surface.cells_per_unit[0], resolution * surface.cells_per_unit[1]
+    sampled = tessellate(surface, nu, nv, triangles=triangles)
+    mesh = sampled.mesh
+    k = 3 if triangles else 4
+    corners = np.arange(mesh.n_corners).reshape(-1, k)  # (F, k)
+    n = corner_normals(sampled, source)[corners]  # (F, k, 3)
+    p = mesh.vertices[mesh.corner_vertices][corners]  # (F, k, 3)
+    par = unwrap_params(sampled)[corners]  # (F, k, 2)
+    if triangles:
+        lattice = triangle_lattice(LATTICE)  # (S, 3)
+        got = triangle_normal(lattice, n, p, method)  # (F, S, 3)
+        uv = np.einsum("sk,fkd->fsd", lattice, par)
+    else:
+        lattice = square_lattice(LATTICE)  # (S, 2)
+        got = quad_normal(lattice, n, p, method)
+        u, v = lattice[:, :1], lattice[:, 1:]
+        w = np.concatenate([(1 - u) * (1 - v), u * (1 - v), u * v, (1 - u) * v], axis=1)
+        uv = np.einsum("sk,fkd->fsd", w, par)
+    _, exact = surface.evaluate(uv[..., 0], uv[..., 1])
+    cos = np.clip(np.einsum("fsd,fsd->fs", got, exact), -1.0, 1.0)
+    return np.degrees(np.arccos(cos)).ravel()
+
+
+def error_table(surfaces=None, resolutions=RESOLUTIONS, progress=None) -> list[Row]:
+    """Every (surface, faces, resolution, method, normals) combination."""
+    rows = []
+    for surface in surfaces or all_surfaces():
+        for triangles in (True, False):
+            methods = ("linear", "quadratic", "pn") if triangles else ("linear", "quadratic")
+            for source in ("exact", "engine"):
+                for res in resolutions:
+                    for method in methods:
+                        e = angular_errors(surface, res, triangles, method, source)
+                        rows.append(Row(surface.name, "tri" if triangles else "quad",
+                                        res * surface.cells_per_unit[0], method, source,
+                                        float(e.mean()), float(e.max())))  # fmt: skip
+                    if progress is not None:
+                        progress.update(1)
+    return rows
+
+
+def finer_factor(surface: Surface, resolution: int = 1, triangles: bool = False, source: str = "exact") -> float:
+    """How many times finer (in cells along each direction) a linearly interpolated mesh
+    must be to reach the quadratic mean error at ``resolution``; log-log interpolation
+    between the resolutions tried, inf if even the finest is not enough."""
+    target = angular_errors(surface, resolution, triangles, "quadratic", source).mean()
+    prev = None
+    for res in (r for r in FINER if r >= resolution):
+        err = angular_errors(surface, res, triangles, "linear", source).mean()
+        if err <= target:
+            if prev is None:
+                return res / resolution
+            r0, e0 = prev
+            t = (np.log(target) - np.log(e0)) / (np.log(err) - np.log(e0)) if err != e0 else 1.0
+            return float(np.exp(np.log(r0) + t * (np.log(res) - np.log(r0)))) / resolution
+        prev = (res, err)
+    return float("inf")
+
+
+def markdown(rows: list[Row], factors: dict[str, float]) -> str:
+    """The table as markdown: mean (max) error in degrees per method, triangles and quads."""
+    lines = ["# Normal error of interpolation on coarse meshes", ""]
+    lines.append("Angle in degrees between the interpolated and the exact normal, mean (max) over a lattice of "
+                 f"{LATTICE + 1} points per face edge, by surface, faces, cells along u and vertex normals.")  # fmt: skip
+    lines.append("")
+    lines.append("| surface | faces | segments | normals | linear | quadratic | pn |")
+    lines.append("|---|---|---:|---|---:|---:|---:|")
+    index = {(r.surface, r.faces, r.segments, r.normals, r.method): r for r in rows}
+    keys = sorted({(r.surface, r.faces, r.segments, r.normals) for r in rows},
+                  key=lambda k: ([r.surface for r in rows].index(k[0]), k[1] != "tri", k[3], k[2]))  # fmt: skip
+    for key in keys:
+        cells = []
+        for method in ("linear", "quadratic", "pn"):
+            r = index.get((*key, method))
+            cells.append(f"{r.mean_deg:.3f} ({r.max_deg:.2f})" if r else "")
+        lines.append(f"| {key[0]} | {key[1]} | {key[2]} | {key[3]} | " + " | ".join(cells) + " |")
+    lines.append("")
+    lines.append("How many times finer (cells along each direction) a linearly interpolated quad mesh must be to "
+                 "match the quadratic mean error of the coarsest quad mesh of the table (exact normals):")  # fmt: skip
+    lines.append("")
+    lines.append("| surface | finer |")
+    lines.append("|---|---:|")
+    for name, f in factors.items():
+        lines.append(f"| {name} | {'> 64' if not np.isfinite(f) else f'{f:.1f}x'} |")
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,150 @@
+"""``phong-revisited plates``: the paper's Plates A and B, figure 4 and the error table.
+
+Everything is generated: the models (:mod:`app.models`), the renders (:mod:`app.render`),
+the table (:mod:`app.normal_error`). Writes, into the output folder:
+
+* ``plate_a.png``, ``plate_b.png``: labelled 2x2 grids (flat, linear, quadratic, dense
+  reference shaded linearly), and each panel alone, ``plate_a_flat.png`` etc., RGBA;
+* ``fig4.png``; ``normal_error.csv`` and ``normal_error.md``;
+* ``plates.json``: the RMSE of the linear and quadratic panels against the dense one.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+PANELS = (
+    ("flat", "flat", "coarse"),
+    ("linear", "linear", "coarse"),
+    ("quadratic", "quadratic", "coarse"),
+    ("dense", "linear", "dense"),
+)
+LABELS = {
+    "flat": "flat",
+    "linear": "linear interpolation (Phong)",
+    "quadratic": "quadratic interpolation",
+    "dense": "dense reference, linear",
+}
+TITLES = {
+    "plate_a": "Plate A: the zigzag profile, rotation-swept",
+    "plate_b": "Plate B: an S-shaped profile, rotation-swept",
+}
+VIEW = (30.0, 25.0)
+SIZE = (480, 480)
+SAMPLES = 4
+
+
+def add_parser(sub) -> None:
+    p = sub.add_parser(
+        "plates",
+        help="reproduce the paper: Plates A and B, figure 4 and the normal-error table (headless)",
+        description="Render the paper's plates and figure 4 and measure the interpolation error.",
+    )
+    p.add_argument("-o", "--output", default="screenshots", metavar="DIR", help="output folder (default screenshots/)")
+    p.add_argument("--size", default=f"{SIZE[0]}x{SIZE[1]}", metavar="WxH", help="panel size (default 480x480)")
+    p.set_defaults(run=run)
+
+
+def rmse(a, b, mask) -> float:
+    d = (a[..., :3] - b[..., :3])[mask]
+    return float(np.sqrt(np.mean(d * d)))
+
+
+def render_plate(renderer, name: str, coarse, dense, size, out: Path) -> dict:
+    """Render the four panels of one plate, write them and the grid; the RMSE summary."""
+    from app.figures import plate_grid
+    from app.render.camera import orbit
+    from app.render.geometry import shading_geometry
+    from app.render.images import write_image
+
+    scenes = {
+        "coarse": renderer.scene(shading_geometry(coarse.mesh, coarse.normals[coarse.mesh.corner_vertices])),
+        "dense": renderer.scene(shading_geometry(dense.mesh, dense.normals[dense.mesh.corner_vertices])),
+    }
+    g = scenes["coarse"].geometry
+    camera = orbit(g.centre, g.radius, *VIEW, size[0] / size[1])
+    frames = {}
+    for panel, mode, which in PANELS:
+        frames[panel] = renderer.render(scenes[which], camera, mode, size, samples=SAMPLES)
+        write_image(out / f"{name}_{panel}.png", frames[panel].beauty)
+    for s in scenes.values():
+        s.release()
+    plate_grid(out / f"{name}.png", TITLES[name], [(LABELS[p], frames[p].beauty) for p, _, _ in PANELS])
+    mask = (frames["linear"].coverage == 1) & (frames["quadratic"].coverage == 1) & (frames["dense"].coverage == 1)
+    return {
+        "rmse_linear": rmse(frames["linear"].beauty, frames["dense"].beauty, mask),
+        "rmse_quadratic": rmse(frames["quadratic"].beauty, frames["dense"].beauty, mask),
+        "rmse_flat": rmse(frames["flat"].beauty, frames["dense"].beauty, mask),
+        "pixels": int(mask.sum()),
+        "coarse_faces": coarse.mesh.n_faces,
+        "dense_faces": dense.mesh.n_faces,
+    }
+
+
+def write_table(out: Path, rows, factors) -> None:
+    from app.meshio.atomic import atomic_output
+    from app.normal_error import Row, markdown
+
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(Row.COLUMNS)
+    for r in rows:
+        w.writerow([*r.as_tuple()[:5], f"{r.mean_deg:.4f}", f"{r.max_deg:.4f}"])
+    with atomic_output(out / "normal_error.csv", "w") as fh:
+        fh.write(buf.getvalue())
+    with atomic_output(out / "normal_error.md", "w") as fh:
+        fh.write(markdown(rows, factors))
+
+
+def run(args) -> int:
+    from tqdm import tqdm
+
+    from app.errors import PhongError
+    from app.figures import figure4
+    from app.meshio.atomic import atomic_output
+    from app.models import plate_a, plate_b
+    from app.normal_error import error_table, finer_factor, markdown
+    from app.render.command import parse_size
+    from app.render.renderer import Renderer
+    from app.surfaces import all_surfaces
+
+    t0 = time.perf_counter()
+    size = parse_size(args.size)
+    out = Path(args.output)
+    if out.exists() and not out.is_dir():
+        raise PhongError(f"{out}: is a file, expected a folder for the plates")
+    out.mkdir(parents=True, exist_ok=True)
+    surfaces = all_surfaces()
+    bar = tqdm(total=3 + 4 * len(surfaces), unit="step", file=sys.stderr, disable=None, desc="plates")
+    renderer = Renderer()
+    summary = {}
+    for name, build in (("plate_a", plate_a), ("plate_b", plate_b)):
+        coarse, dense = build()
+        summary[name] = render_plate(renderer, name, coarse, dense, size, out)
+        bar.update(1)
+    figure4(out / "fig4.png")
+    bar.update(1)
+    rows = error_table(surfaces, progress=bar)
+    factors = {s.name: finer_factor(s) for s in surfaces}
+    write_table(out, rows, factors)
+    summary["finer_linear_mesh_needed"] = {k: (v if np.isfinite(v) else None) for k, v in factors.items()}
+    summary["seconds"] = time.perf_counter() - t0
+    with atomic_output(out / "plates.json", "w") as fh:
+        json.dump(summary, fh, indent=2)
+        fh.write("\n")
+    bar.close()
+    for name in ("plate_a", "plate_b"):
+        s = summary[name]
+        print(f"{name}: RMSE against the dense reference: linear {s['rmse_linear']:.4f}, "
+              f"quadratic {s['rmse_quadratic']:.4f} (flat {s['rmse_flat']:.4f}) over {s['pixels']} pixels")  # fmt: skip
+    print(markdown([r for r in rows if r.faces == "quad" and r.normals == "exact"], factors))
+    written = sorted(p.name for p in out.iterdir() if p.suffix in (".png", ".csv", ".md", ".json"))
+    print(f"wrote {len(written)} files to {out}/: {', '.join(written)} in {summary['seconds']:.1f} s")
+    return 0
