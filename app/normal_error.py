@@ -116,8 +116,10 @@ def finer_factor(surface: Surface, resolution: int = 1, triangles: bool = False,
 def markdown(rows: list[Row], factors: dict[str, float]) -> str:
     """The table as markdown: mean (max) error in degrees per method, triangles and quads."""
     lines = ["# Normal error of interpolation on coarse meshes", ""]
-    lines.append("Angle in degrees between the interpolated and the exact normal, mean (max) over a lattice of "
-                 f"{LATTICE + 1} points per face edge, by surface, faces, cells along u and vertex normals.")  # fmt: skip
+    lines.append(
+        "Angle in degrees between the interpolated and the exact normal, mean (max) over a lattice of "
+        f"{LATTICE + 1} points per face edge, by surface, faces, cells along u and vertex normals."
+    )
     lines.append("")
     lines.append("| surface | faces | segments | normals | linear | quadratic | pn |")
     lines.append("|---|---|---:|---|---:|---:|---:|")
