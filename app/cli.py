@@ -174,6 +174,9 @@ def build_parser() -> argparse.ArgumentParser:
     from app import plates
 
     plates.add_parser(sub)
+    from app import models
+
+    models.add_parser(sub)
 
     bench.add_parser(sub)
     return parser

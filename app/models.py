@@ -130,3 +130,49 @@ def plate_b(profile_segments: int = 6, dense_factor: int = 16):
     coarse = tessellate(surface, profile_segments, SWEEP)
     dense = tessellate(surface, profile_segments * dense_factor, SWEEP * 4)
     return coarse, dense
+
+
+MODEL_FILES = {
+    "plate_a_coarse.obj": ("plate_a", 0),
+    "plate_a_dense.obj": ("plate_a", 1),
+    "plate_b_coarse.obj": ("plate_b", 0),
+    "plate_b_dense.obj": ("plate_b", 1),
+}
+
+
+def write_models(folder) -> list:
+    """Write the plates' models as OBJ with their vertex normals; returns the paths."""
+    from pathlib import Path
+
+    from app.meshio.obj import write_obj
+
+    folder = Path(folder)
+    built = {"plate_a": plate_a(), "plate_b": plate_b()}
+    paths = []
+    for name, (plate, which) in MODEL_FILES.items():
+        sampled = built[plate][which]
+        mesh = sampled.mesh
+        mesh.source = name
+        path = folder / name
+        write_obj(path, mesh, np.arange(mesh.n_corners), mesh.corner_vertices, sampled.normals)
+        paths.append(path)
+    return paths
+
+
+def add_parser(sub) -> None:
+    p = sub.add_parser("models", help="write the paper's models (Plates A and B) as OBJ files")
+    p.add_argument("-o", "--output", default="meshes", metavar="DIR", help="folder (default meshes/)")
+    p.set_defaults(run=_run)
+
+
+def _run(args) -> int:
+    from pathlib import Path
+
+    from app.errors import PhongError
+
+    out = Path(args.output)
+    if not out.is_dir():
+        raise PhongError(f"{out}: no such folder")
+    for p in write_models(out):
+        print(p)
+    return 0

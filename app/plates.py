@@ -57,12 +57,11 @@ def rmse(a, b, mask) -> float:
     return float(np.sqrt(np.mean(d * d)))
 
 
-def render_plate(renderer, name: str, coarse, dense, size, out: Path) -> dict:
-    """Render the four panels of one plate, write them and the grid; the RMSE summary."""
-    from app.figures import plate_grid
+def render_panels(renderer, coarse, dense, size=SIZE) -> dict:
+    """The four panels of a plate, {panel: Frame}: one camera (framing the coarse model)
+    and the default lights for all."""
     from app.render.camera import orbit
     from app.render.geometry import shading_geometry
-    from app.render.images import write_image
 
     scenes = {
         "coarse": renderer.scene(shading_geometry(coarse.mesh, coarse.normals[coarse.mesh.corner_vertices])),
@@ -70,12 +69,22 @@ def render_plate(renderer, name: str, coarse, dense, size, out: Path) -> dict:
     }
     g = scenes["coarse"].geometry
     camera = orbit(g.centre, g.radius, *VIEW, size[0] / size[1])
-    frames = {}
-    for panel, mode, which in PANELS:
-        frames[panel] = renderer.render(scenes[which], camera, mode, size, samples=SAMPLES)
-        write_image(out / f"{name}_{panel}.png", frames[panel].beauty)
+    frames = {
+        panel: renderer.render(scenes[which], camera, mode, size, samples=SAMPLES) for panel, mode, which in PANELS
+    }
     for s in scenes.values():
         s.release()
+    return frames
+
+
+def render_plate(renderer, name: str, coarse, dense, size, out: Path) -> dict:
+    """Render the four panels of one plate, write them and the grid; the RMSE summary."""
+    from app.figures import plate_grid
+    from app.render.images import write_image
+
+    frames = render_panels(renderer, coarse, dense, size)
+    for panel, frame in frames.items():
+        write_image(out / f"{name}_{panel}.png", frame.beauty)
     plate_grid(out / f"{name}.png", TITLES[name], [(LABELS[p], frames[p].beauty) for p, _, _ in PANELS])
     mask = (frames["linear"].coverage == 1) & (frames["quadratic"].coverage == 1) & (frames["dense"].coverage == 1)
     return {

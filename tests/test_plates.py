@@ -1,0 +1,85 @@
+"""Issue 4's claims, measured: the plates, the error table, the models on disk."""
+
+import csv
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from conftest import ROOT
+
+from app import normal_error
+from app.models import MODEL_FILES, write_models
+from app.surfaces import all_surfaces, cosine_field, cubic_profile, s_profile, sphere
+
+
+@pytest.mark.parametrize("triangles", [True, False])
+def test_sphere_with_exact_normals_quadratic_equals_linear(triangles):
+    """b vanishes for radial normals, so the two interpolants coincide on the sphere."""
+    for res in normal_error.RESOLUTIONS:
+        lin = normal_error.angular_errors(sphere(), res, triangles, "linear", "exact")
+        quad = normal_error.angular_errors(sphere(), res, triangles, "quadratic", "exact")
+        np.testing.assert_allclose(quad, lin, atol=1e-5)  # degrees; arccos near 1 amplifies rounding
+
+
+@pytest.mark.parametrize("surface", [cosine_field(), s_profile(), cubic_profile()], ids=lambda s: s.name)
+def test_quadratic_error_below_six_tenths_of_linear_on_surfaces_with_inflections(surface):
+    """On quads (the paper's polygons) with exact normals, at every resolution of the table."""
+    for res in normal_error.RESOLUTIONS:
+        lin = normal_error.angular_errors(surface, res, False, "linear", "exact").mean()
+        quad = normal_error.angular_errors(surface, res, False, "quadratic", "exact").mean()
+        assert quad < 0.6 * lin, (surface.name, res, quad, lin)
+
+
+def test_errors_shrink_as_meshes_get_finer():
+    for surface in all_surfaces():
+        errs = [normal_error.angular_errors(surface, r, True, "linear", "exact").mean() for r in (2, 4, 8)]
+        assert errs[0] > errs[1] > errs[2], surface.name
+
+
+def test_the_cosine_field_sampled_at_peaks_and_troughs_is_flat_for_linear():
+    """All its vertex normals point straight up, so linear interpolation cannot bend."""
+    from app.surfaces import tessellate
+
+    s = tessellate(cosine_field(), 2, 2)
+    np.testing.assert_allclose(s.normals, [[0, 1, 0]] * len(s.normals), atol=1e-12)
+
+
+@pytest.fixture(scope="module")
+def plates_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("plates")
+    p = subprocess.run([sys.executable, "-m", "app", "plates", "-o", str(out), "--size", "200x200"],
+                       capture_output=True, text=True, cwd=ROOT)  # fmt: skip
+    assert p.returncode == 0, p.stderr
+    return out, p.stdout
+
+
+def test_plates_command_writes_every_file(plates_run):
+    out, stdout = plates_run
+    for plate in ("plate_a", "plate_b"):
+        assert (out / f"{plate}.png").exists()
+        for panel in ("flat", "linear", "quadratic", "dense"):
+            assert (out / f"{plate}_{panel}.png").exists()
+    assert (out / "fig4.png").exists() and (out / "normal_error.md").exists()
+    with open(out / "normal_error.csv") as fh:
+        rows = list(csv.DictReader(fh))
+    assert set(normal_error.Row.COLUMNS) <= set(rows[0])
+    assert {r["method"] for r in rows} == {"linear", "quadratic", "pn"}
+    assert {r["normals"] for r in rows} == {"exact", "engine"}
+    assert "RMSE against the dense reference" in stdout
+
+
+def test_quadratic_panels_are_closer_to_the_dense_reference(plates_run):
+    out, _ = plates_run
+    summary = json.loads((out / "plates.json").read_text())
+    for plate in ("plate_a", "plate_b"):
+        s = summary[plate]
+        assert s["pixels"] > 5000
+        assert s["rmse_quadratic"] < s["rmse_linear"], (plate, s)
+
+
+def test_committed_models_are_what_the_code_makes(tmp_path):
+    write_models(tmp_path)
+    for name in MODEL_FILES:
+        assert (tmp_path / name).read_bytes() == (ROOT / "meshes" / name).read_bytes(), name
