@@ -1,6 +1,7 @@
 #version 330 core
 // Per-fragment shading for one MODE (flat, gouraud, linear, quadratic); QUAD is defined
 // for the quad program. Outputs the colour and the world-space normal and position AOVs.
+// Normals and b vectors arrive in world space (see phong.vert).
 #include "modes.glsl"
 #include "interpolation.glsl"
 #include "lighting.glsl"
@@ -26,7 +27,6 @@ flat in vec3 f_b[4];
 in vec2 f_lambda;
 flat in vec3 f_b[3];
 #endif
-uniform mat3 u_normal_matrix;
 uniform vec3 u_eye;
 layout(location = 0) out vec4 out_beauty;
 layout(location = 1) out vec4 out_normal;    // world space, unit, oriented like the mesh
@@ -39,25 +39,25 @@ void main() {
     vec3 n = f_face;
 #elif MODE == MODE_GOURAUD && defined(QUAD)
     vec3 color = mix(mix(f_v[0], f_v[1], uv.x), mix(f_v[3], f_v[2], uv.x), uv.y);
-    vec3 n = normalize(u_normal_matrix * quad_normal(uv, f_n[0], f_n[1], f_n[2], f_n[3],
-                                                     vec3(0.0), vec3(0.0), vec3(0.0), vec3(0.0), false));
+    vec3 n = normalize(quad_normal(uv, f_n[0], f_n[1], f_n[2], f_n[3],
+                                   vec3(0.0), vec3(0.0), vec3(0.0), vec3(0.0), false));
 #elif MODE == MODE_GOURAUD
     vec3 color = f_color;
-    vec3 n = normalize(u_normal_matrix * f_normal);
+    vec3 n = normalize(f_normal);
 #elif defined(QUAD)
   #if MODE == MODE_QUADRATIC
-    vec3 n_obj = quad_normal(uv, f_v[0], f_v[1], f_v[2], f_v[3], f_b[0], f_b[1], f_b[2], f_b[3], true);
+    vec3 field = quad_normal(uv, f_v[0], f_v[1], f_v[2], f_v[3], f_b[0], f_b[1], f_b[2], f_b[3], true);
   #else
-    vec3 n_obj = quad_normal(uv, f_v[0], f_v[1], f_v[2], f_v[3], vec3(0.0), vec3(0.0), vec3(0.0), vec3(0.0), false);
+    vec3 field = quad_normal(uv, f_v[0], f_v[1], f_v[2], f_v[3], vec3(0.0), vec3(0.0), vec3(0.0), vec3(0.0), false);
   #endif
-    vec3 n = normalize(u_normal_matrix * n_obj);
+    vec3 n = normalize(field);
 #else
-    vec3 n_obj = f_normal;  // sum l_i n_i, from the rasterizer
+    vec3 field = f_normal;  // sum l_i n_i, from the rasterizer
   #if MODE == MODE_QUADRATIC
     vec3 l = vec3(1.0 - f_lambda.x - f_lambda.y, f_lambda);
-    n_obj -= (l.x * l.y) * f_b[0] + (l.y * l.z) * f_b[1] + (l.z * l.x) * f_b[2];
+    field -= (l.x * l.y) * f_b[0] + (l.y * l.z) * f_b[1] + (l.z * l.x) * f_b[2];
   #endif
-    vec3 n = normalize(u_normal_matrix * n_obj);
+    vec3 n = normalize(field);
 #endif
 #if MODE != MODE_GOURAUD
     // two-sided lighting: primitives are emitted in the winding of their normals, so the

@@ -2,17 +2,14 @@
 // Quads arrive as lines_adjacency (four corners in face order) and leave as a two-triangle
 // strip. Every fragment gets its position in the quad's plane, from which the fragment
 // shader inverts the bilinear map: the quad is shaded as a quad, not as two triangles.
+// (Bilinear parameters are invariant under affine maps, so world space serves.)
 #include "modes.glsl"
-#include "interpolation.glsl"
 #include "lighting.glsl"
 layout(lines_adjacency) in;
 layout(triangle_strip, max_vertices = 4) out;
-in vec3 g_position[];
+in vec3 g_world[];
 in vec3 g_normal[];
-in vec3 g_edge[];
-uniform mat4 u_mvp;
-uniform mat4 u_model;
-uniform mat3 u_normal_matrix;
+in vec3 g_b[];
 uniform vec3 u_eye;
 out vec3 f_world;
 #if MODE == MODE_FLAT
@@ -30,7 +27,7 @@ flat out vec3 f_n[4];          // gouraud: the corner normals, for the normal AO
 flat out vec3 f_b[4];          // b01, b32, b03, b12
 #endif
 void main() {
-    vec3 p[4] = vec3[4](g_position[0], g_position[1], g_position[2], g_position[3]);
+    vec3 p[4] = vec3[4](g_world[0], g_world[1], g_world[2], g_world[3]);
     vec3 g = cross(p[2] - p[0], p[3] - p[1]);
     bool agree = dot(g, g_normal[0] + g_normal[1] + g_normal[2] + g_normal[3]) >= 0.0;
     // strip 0 1 3 2 covers the quad; reversed (0 3 1 2) when the winding disagrees
@@ -42,27 +39,17 @@ void main() {
     vec2 q[4];
     for (int k = 0; k < 4; ++k) q[k] = vec2(dot(p[k] - p[0], ex), dot(p[k] - p[0], ey));
 #if MODE == MODE_FLAT
-    vec3 face = normalize(u_normal_matrix * (agree ? g : -g));
+    vec3 face = agree ? nrm : -nrm;
 #elif MODE == MODE_GOURAUD
-    vec3 w0 = (u_model * vec4(p[0], 1.0)).xyz;
-    float side = dot(u_normal_matrix * (agree ? g : -g), u_eye - w0) >= 0.0 ? 1.0 : -1.0;
+    float side = dot(agree ? g : -g, u_eye - p[0]) >= 0.0 ? 1.0 : -1.0;
     vec3 v[4];
-    for (int k = 0; k < 4; ++k) {
-        vec3 w = (u_model * vec4(p[k], 1.0)).xyz;
-        v[k] = shade(side * normalize(u_normal_matrix * g_normal[k]), normalize(u_eye - w));
-    }
+    for (int k = 0; k < 4; ++k) v[k] = shade(side * normalize(g_normal[k]), normalize(u_eye - p[k]));
 #else
     vec3 v[4] = vec3[4](g_normal[0], g_normal[1], g_normal[2], g_normal[3]);
 #endif
-#if MODE == MODE_QUADRATIC
-    vec3 b[4] = vec3[4](edge_b(g_normal[0], g_normal[1], g_edge[0]),    // 0 -> 1
-                        edge_b(g_normal[3], g_normal[2], -g_edge[2]),   // 3 -> 2
-                        edge_b(g_normal[0], g_normal[3], -g_edge[3]),   // 0 -> 3
-                        edge_b(g_normal[1], g_normal[2], g_edge[1]));   // 1 -> 2
-#endif
     for (int s = 0; s < 4; ++s) {
         int i = strip[s];
-        f_world = (u_model * vec4(p[i], 1.0)).xyz;
+        f_world = p[i];
 #if MODE == MODE_FLAT
         f_face = face;
 #else
@@ -72,11 +59,15 @@ void main() {
         for (int k = 0; k < 4; ++k) f_v[k] = v[k];
 #endif
 #if MODE == MODE_QUADRATIC
-        for (int k = 0; k < 4; ++k) f_b[k] = b[k];
+        // each corner's b is for its edge to the next corner; b is the same both ways
+        f_b[0] = g_b[0];   // 0 -> 1
+        f_b[1] = g_b[2];   // 2 -> 3, i.e. 3 -> 2
+        f_b[2] = g_b[3];   // 3 -> 0, i.e. 0 -> 3
+        f_b[3] = g_b[1];   // 1 -> 2
 #elif MODE == MODE_GOURAUD
         for (int k = 0; k < 4; ++k) f_n[k] = g_normal[k];
 #endif
-        gl_Position = u_mvp * vec4(p[i], 1.0);
+        gl_Position = gl_in[i].gl_Position;
         EmitVertex();
     }
     EndPrimitive();

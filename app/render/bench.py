@@ -14,8 +14,8 @@ import time
 
 import numpy as np
 
-ROUNDS = 9
-FRAMES_PER_ROUND = 3
+ROUNDS = 15
+FRAMES_PER_ROUND = 4
 
 
 def add_parser(bsub) -> None:

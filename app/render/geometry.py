@@ -1,8 +1,9 @@
 """Mesh + corner normals -> the arrays the GPU draws.
 
 Every corner becomes its own vertex (normals differ per fan anyway) carrying its
-object-space position, its normal and its *edge vector*: the vector to the next corner of
-its primitive, from which the geometry shader computes each edge quadratic's b.
+object-space position, its normal, its *edge vector* (to the next corner of its primitive)
+and the next corner's normal: what the vertex shader needs for the b of that edge's
+quadratic, which the geometry shader hands to the fragments.
 
 Triangles are drawn as triangles, quads as ``lines_adjacency`` primitives (four corners)
 so they are shaded as quads; polygons with more corners are fanned into triangles.
@@ -23,8 +24,8 @@ from app.normals import oriented_faces
 class ShadingGeometry:
     """Attributes
     ----------
-    triangles : (3 T, 9) float32, per corner: position, normal, edge vector
-    quads : (4 Q, 9) float32, the same for quads
+    triangles : (3 T, 12) float32, per corner: position, normal, edge vector, next normal
+    quads : (4 Q, 12) float32, the same for quads
     plain : (3 P, 6) float32, every face fanned into triangles: position, normal (for the
         baseline pipeline without a geometry shader)
     centre : (3,), radius : float, the bounding sphere
@@ -38,10 +39,12 @@ class ShadingGeometry:
 
 
 def _primitive_vertices(p: np.ndarray, n: np.ndarray, corners: np.ndarray) -> np.ndarray:
-    """corners (M, k) corner ids of M primitives -> (M k, 9) position, normal, edge."""
+    """corners (M, k) corner ids of M primitives -> (M k, 12) position, normal, edge,
+    next normal."""
     pos = p[corners]  # (M, k, 3)
+    normal = n[corners]
     edge = np.roll(pos, -1, axis=1) - pos
-    return np.concatenate([pos, n[corners], edge], axis=2).reshape(-1, 9).astype(np.float32)
+    return np.concatenate([pos, normal, edge, np.roll(normal, -1, axis=1)], axis=2).reshape(-1, 12).astype(np.float32)
 
 
 def shading_geometry(

@@ -52,7 +52,9 @@ class Scene:
     def vertex_array(self, primitive: str, prog):
         key = (primitive, id(prog))
         if key not in self._vaos:
-            names = ["in_position", "in_normal"] if primitive == "plain" else ["in_position", "in_normal", "in_edge"]
+            names = ["in_position", "in_normal"]
+            if primitive != "plain":
+                names += ["in_edge", "in_next_normal"]
             # attributes a program does not use (flat shading needs no edges) are skipped
             layout = " ".join("3f" if n in prog else "3x4" for n in names)
             content = [(self.buffers[primitive], layout, *[n for n in names if n in prog])]
