@@ -27,6 +27,8 @@ def add_parser(sub) -> None:
     )
     n.add_argument("--flip", type=float, default=0.3, help="fraction of faces flipped (default 0.3)")
     n.add_argument("--repeat", type=int, default=5, help="runs of the passes per size (median)")
+    n.add_argument("--command-repeat", type=int, default=3, help="runs of the whole command per size (median)")
+    n.add_argument("--trimesh-repeat", type=int, default=1, help="runs of trimesh per size (median; 20-90 s each)")
     n.add_argument("--no-trimesh", action="store_true", help="skip trimesh (slow on 1.3 M faces)")
     n.add_argument("--json", action="store_true", help="print JSON instead of a table")
     n.set_defaults(run=_run_bench_normals)
@@ -108,9 +110,12 @@ def _run_bench_normals(args) -> int:
             worst_deg = float(np.degrees(np.arccos(cos)).max())
             src = tmp / f"sphere{sub}.obj"
             _write_plain_obj(src, vertices, faces)
-            ours, ours_peak = _timed_process(
-                [sys.executable, "-m", "app", "normals", str(src), "-o", str(tmp / f"ours{sub}.obj")]
-            )
+            runs = [
+                _timed_process([sys.executable, "-m", "app", "normals", str(src), "-o", str(tmp / f"ours{sub}.obj")])
+                for _ in range(args.command_repeat)
+            ]
+            ours = statistics.median(r[0] for r in runs)
+            ours_peak = max(r[1] for r in runs)
             row = {
                 "faces": len(faces),
                 "passes_seconds": passes,
@@ -121,9 +126,12 @@ def _run_bench_normals(args) -> int:
                 "flipped_back": bool(np.array_equal(result.flipped, flipped)),
             }
             if not args.no_trimesh:
-                theirs, theirs_peak = _timed_process(
-                    [sys.executable, "-c", _TRIMESH_SCRIPT, str(src), str(tmp / f"trimesh{sub}.obj")]
-                )
+                runs = [
+                    _timed_process([sys.executable, "-c", _TRIMESH_SCRIPT, str(src), str(tmp / f"trimesh{sub}.obj")])
+                    for _ in range(args.trimesh_repeat)
+                ]
+                theirs = statistics.median(r[0] for r in runs)
+                theirs_peak = max(r[1] for r in runs)
                 row["trimesh_seconds"] = theirs
                 row["trimesh_peak_mib"] = theirs_peak
                 row["ratio_trimesh_to_command"] = theirs / ours
