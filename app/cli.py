@@ -177,6 +177,9 @@ def build_parser() -> argparse.ArgumentParser:
     from app import models
 
     models.add_parser(sub)
+    from app import viewer
+
+    viewer.add_parser(sub)
 
     bench.add_parser(sub)
     return parser

@@ -44,26 +44,42 @@ class Camera:
         return self.view[:3, :3]
 
 
-def orbit(centre, radius: float, azimuth_deg: float, elevation_deg: float, aspect: float, zoom: float = 1.0,
-          fov_y_deg: float = FOV_Y_DEG) -> Camera:  # fmt: skip
-    """The camera looking at ``centre`` from direction (AZ, EL) framing a sphere of ``radius``."""
+def orbit_basis(azimuth_deg: float, elevation_deg: float) -> np.ndarray:
+    """(3, 3) rows: the camera's right, up and backward axes for the orbit angles."""
     az, el = np.radians(azimuth_deg), np.radians(elevation_deg)
-    direction = np.array([np.cos(el) * np.sin(az), np.sin(el), np.cos(el) * np.cos(az)])
-    up = np.array([-np.sin(el) * np.sin(az), np.cos(el), -np.sin(el) * np.cos(az)])  # d direction / d el
-    half = np.radians(fov_y_deg) / 2
-    half_narrow = np.arctan(np.tan(half) * min(aspect, 1.0))
+    back = np.array([np.cos(el) * np.sin(az), np.sin(el), np.cos(el) * np.cos(az)])
+    up = np.array([-np.sin(el) * np.sin(az), np.cos(el), -np.sin(el) * np.cos(az)])  # d back / d el
+    return np.stack([np.cross(up, back), up, back])
+
+
+def framing_distance(radius: float, aspect: float, fov_y_deg: float = FOV_Y_DEG) -> float:
+    """The distance at which a sphere of ``radius`` fills the narrower side of the frame."""
+    half_narrow = np.arctan(np.tan(np.radians(fov_y_deg) / 2) * min(aspect, 1.0))
+    return max(float(radius), 1e-9) * MARGIN / np.sin(half_narrow)
+
+
+def from_basis(target, basis: np.ndarray, distance: float, radius: float, aspect: float,
+               fov_y_deg: float = FOV_Y_DEG) -> Camera:  # fmt: skip
+    """The camera at ``distance`` behind ``target`` along basis[2], up basis[1]; near and far
+    planes enclose a sphere of ``radius`` around the target."""
+    target = np.asarray(target, dtype=np.float64)
     radius = max(float(radius), 1e-9)
-    distance = radius * MARGIN / np.sin(half_narrow) / zoom
-    centre = np.asarray(centre, dtype=np.float64)
     return Camera(
-        eye=centre + distance * direction,
-        target=centre,
-        up=up,
+        eye=target + distance * basis[2],
+        target=target,
+        up=basis[1],
         fov_y_deg=fov_y_deg,
         aspect=aspect,
         near=max(distance - 2.0 * radius, distance * 1e-3),
         far=distance + 2.0 * radius,
     )
+
+
+def orbit(centre, radius: float, azimuth_deg: float, elevation_deg: float, aspect: float, zoom: float = 1.0,
+          fov_y_deg: float = FOV_Y_DEG) -> Camera:  # fmt: skip
+    """The camera looking at ``centre`` from direction (AZ, EL) framing a sphere of ``radius``."""
+    distance = framing_distance(radius, aspect, fov_y_deg) / zoom
+    return from_basis(centre, orbit_basis(azimuth_deg, elevation_deg), distance, radius, aspect, fov_y_deg)
 
 
 def bounding_sphere(points: np.ndarray) -> tuple[np.ndarray, float]:

@@ -147,11 +147,11 @@ class Renderer:
             vao = scene.vertex_array(primitive, prog)
             vao.render(moderngl.LINES_ADJACENCY if primitive == "quad" else moderngl.TRIANGLES)
 
-    def target(self, size: tuple[int, int], samples: int):
+    def target(self, size: tuple[int, int], samples: int, tag: str = ""):
         """(framebuffer to draw in, single-sample framebuffer to read, resolve pairs),
         cached per size and sample count. With MSAA each attachment is resolved through a
         pair of one-attachment framebuffers, so the blit is unambiguous."""
-        key = (size, samples)
+        key = (size, samples, tag)
         if key not in self._targets:
             ctx = self.ctx
             textures = [ctx.texture(size, 4, dtype="f4") for _ in range(3)]
@@ -181,16 +181,25 @@ class Renderer:
     ) -> Frame:
         """Render offscreen and read the three images back."""
         rig = rig or Rig()
+        resolve = self.render_to(scene, camera, mode, size, rig, samples, pipeline)
+        return self._read(resolve, size, rig)
+
+    def render_to(self, scene, camera, mode, size, rig, samples=1, pipeline="phong", tag="", overlay=None):
+        """Render into the cached offscreen target ``tag`` and resolve it on the GPU; the
+        single-sample framebuffer (beauty, premultiplied by coverage; normal; position).
+        ``overlay(camera)``, if given, draws more (the viewer's lines) before the resolve."""
         max_samples = self.ctx.max_samples
         if samples < 1 or samples > max_samples:
             raise PhongError(f"--samples {samples}: expected 1..{max_samples} on this renderer")
-        draw, resolve, pairs = self.target(tuple(size), samples)
+        draw, resolve, pairs = self.target(tuple(size), samples, tag)
         draw.use()
         draw.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
         self.draw(scene, camera, mode, rig, pipeline)
+        if overlay is not None:
+            overlay(camera)
         for dst, src in pairs:
             self.ctx.copy_framebuffer(dst, src)
-        return self._read(resolve, size, rig)
+        return resolve
 
     def _read(self, fbo, size, rig: Rig) -> Frame:
         w, h = size

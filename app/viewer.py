@@ -1,0 +1,460 @@
+"""``phong-revisited view``: a glfw window around the same renderer as ``render``.
+
+Each frame is rendered by :class:`app.render.renderer.Renderer` into its offscreen target,
+exactly as the headless command does; a small composite pass (``shaders/composite.*``)
+puts it, a split view or the normal-difference map over the background into a display
+framebuffer, which is blitted to the window. Screenshots read the display framebuffer, so
+they are what the window shows.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from app.errors import PhongError
+from app.render import MODES
+
+BACKGROUND = (0.11, 0.11, 0.12)
+DIFF_MAX_DEG = 60.0
+WIRE_COLOR = (0.08, 0.08, 0.08)
+WHISKER_COLOR = (0.95, 0.85, 0.2)
+DEFAULT_MESH = Path(__file__).resolve().parent.parent / "meshes" / "plate_a_coarse.obj"
+
+KEYS_HELP = """keys:
+  space  toggle linear / quadratic        1-4  flat, gouraud, linear, quadratic
+  s      split view: linear | quadratic   (drag the divider)
+  d      angle between linear and quadratic normals (colour map, 0 to 60 degrees)
+  w      wireframe overlay                n    normal whiskers at the corners
+  r      auto-rotate                      f    frame the mesh
+  p      save a screenshot (PNG)          o    open the next mesh in the folder
+  h      this help                        esc  quit
+mouse: drag orbits (arcball), right- or shift-drag pans, wheel zooms; drop a file to open it"""
+
+
+def add_parser(sub) -> None:
+    p = sub.add_parser(
+        "view",
+        help="interactive viewer with the shading toggle (glfw window)",
+        description="Open a window on MESH (default: the Plate A model).\n\n" + KEYS_HELP,
+        formatter_class=__import__("argparse").RawDescriptionHelpFormatter,
+    )
+    p.add_argument("mesh", nargs="?", default=str(DEFAULT_MESH), metavar="MESH", help="OBJ, OFF, PLY or STL file")
+    p.add_argument("--mode", default="quadratic", help=f"shading: {', '.join(MODES)} (default quadratic)")
+    p.add_argument("--size", default="960x720", metavar="WxH", help="window size (default 960x720)")
+    p.add_argument("--view", default="30,20", metavar="AZ,EL", help="initial orbit angles in degrees")
+    p.add_argument("--samples", type=int, default=4, help="MSAA samples (default 4)")
+    p.add_argument("--normals", choices=("file", "compute"), default=None, help="as for render")
+    p.add_argument("--keys", default="", metavar='"s d"', help="key presses to replay first (space-separated; "
+                   "names: space, esc, 1-4, letters, drop:PATH)")  # fmt: skip
+    p.add_argument("--exit-after", type=int, default=None, metavar="N", help="render N frames, then exit")
+    p.add_argument("--screenshot", default=None, metavar="FILE", help="save the last frame to FILE (PNG)")
+    p.set_defaults(run=run)
+
+
+def _quaternion_rotation(p1: np.ndarray, p2: np.ndarray) -> np.ndarray:
+    """(3, 3) the rotation taking unit vector p1 to p2 about their common perpendicular."""
+    axis = np.cross(p1, p2)
+    s = np.linalg.norm(axis)
+    c = float(np.clip(p1 @ p2, -1.0, 1.0))
+    if s < 1e-12:
+        return np.eye(3)
+    k = axis / s
+    kx = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
+    return np.eye(3) + s * kx + (1 - c) * (kx @ kx)
+
+
+def arcball_point(x: float, y: float, width: float, height: float) -> np.ndarray:
+    """Shoemake's arcball: window coordinates -> a unit vector (camera space)."""
+    r = min(width, height) / 2
+    v = np.array([(x - width / 2) / r, (height / 2 - y) / r, 0.0])
+    d = v[0] ** 2 + v[1] ** 2
+    if d < 1.0:
+        v[2] = np.sqrt(1.0 - d)
+    else:
+        v /= np.sqrt(d)
+    return v
+
+
+def turn(basis: np.ndarray, q: np.ndarray) -> np.ndarray:
+    """The camera basis (rows right, up, back) after the object turns by q in camera
+    space: a world point's camera coordinates B w become q (B w)."""
+    u, _, vt = np.linalg.svd(q @ basis)  # re-orthonormalized, so many drags do not drift
+    return u @ vt
+
+
+class Viewer:
+    """The window's state and its frame; keys and mouse change the state."""
+
+    def __init__(self, window, size, mesh_path, mode, view, samples, normals_source):
+        import moderngl
+
+        from app.render.camera import orbit_basis
+        from app.render.renderer import Renderer
+        from app.render.shaders import program
+
+        self.window = window
+        self.ctx = moderngl.create_context(require=330)
+        self.renderer = Renderer(self.ctx)
+        self.composite = program(self.ctx, "composite.vert", "composite.frag")
+        self.lines = program(self.ctx, "lines.vert", "lines.frag")
+        self.empty_vao = self.ctx.vertex_array(self.composite, [])
+        self.samples = samples
+        self.normals_source = normals_source
+        self.mode = mode
+        self.split = False
+        self.split_at = 0.5
+        self.diff = False
+        self.wire = False
+        self.whiskers = False
+        self.rotate = False
+        self.basis = orbit_basis(*view)
+        self.zoom = 1.0
+        self.pan = np.zeros(3)
+        self.size = size
+        self.display = None
+        self.scene = None
+        self.frame_ms = 0.0
+        self.shots = 0
+        self.drag = None
+        self.load(mesh_path)
+
+    # ------------------------------------------------------------------ mesh
+    def load(self, path) -> bool:
+        """Load a mesh; on error say so and keep the current one."""
+        from app.meshio import load_mesh
+        from app.render.command import mesh_normals
+        from app.render.geometry import shading_geometry
+
+        try:
+            import warnings
+
+            with warnings.catch_warnings(record=True):
+                warnings.simplefilter("always")
+                mesh = load_mesh(path)
+            normals, signs = mesh_normals(mesh, self.normals_source)
+            geometry = shading_geometry(mesh, normals, signs)
+        except PhongError as exc:
+            print(f"phong-revisited: error: {exc} (keeping {self.mesh_path.name if self.scene else 'nothing'})",
+                  file=sys.stderr, flush=True)  # fmt: skip
+            self.title_note = f"error: {exc}"
+            if self.scene is None:
+                raise
+            return False
+        if self.scene is not None:
+            self.scene.release()
+            for vbo in self.overlay_buffers.values():
+                vbo.release()
+        self.scene = self.renderer.scene(geometry)
+        self.mesh = mesh
+        self.mesh_path = Path(path)
+        self.title_note = ""
+        self.overlay_buffers = self._overlays(mesh, normals, geometry.radius)
+        self.overlay_vaos = {k: self.ctx.vertex_array(self.lines, [(v, "3f", "in_position")])
+                             for k, v in self.overlay_buffers.items()}  # fmt: skip
+        print(f"loaded {self.mesh_path} ({mesh.n_faces} faces)", flush=True)
+        return True
+
+    def _overlays(self, mesh, normals, radius):
+        """Line buffers: every face edge once (wireframe), a whisker per corner."""
+        a = mesh.corner_vertices
+        b = a[mesh.corner_next]
+        pairs = np.unique(np.sort(np.stack([a, b], axis=1), axis=1), axis=0)
+        wire = mesh.vertices[pairs].reshape(-1, 3).astype("f4")
+        p = mesh.vertices[a]
+        whisk = np.stack([p, p + 0.06 * radius * normals], axis=1).reshape(-1, 3).astype("f4")
+        return {"wire": self.ctx.buffer(wire.tobytes()), "whiskers": self.ctx.buffer(whisk.tobytes())}
+
+    # ------------------------------------------------------------------ camera
+    def camera(self):
+        from app.render.camera import framing_distance, from_basis
+
+        g = self.scene.geometry
+        aspect = self.size[0] / self.size[1]
+        distance = framing_distance(g.radius, aspect) / self.zoom
+        return from_basis(g.centre + self.pan, self.basis, distance, g.radius + np.linalg.norm(self.pan), aspect)
+
+    # ------------------------------------------------------------------ frame
+    def _draw_overlays(self, camera):
+        import moderngl
+
+        from app.render.camera import gl_bytes
+
+        self.lines["u_mvp"].write(gl_bytes(camera.view_projection))
+        for name, on, color in (("wire", self.wire, WIRE_COLOR), ("whiskers", self.whiskers, WHISKER_COLOR)):
+            if on:
+                self.lines["u_color"].value = color
+                self.overlay_vaos[name].render(moderngl.LINES)
+
+    def render(self):
+        from app.render.lights import Rig
+
+        t0 = time.perf_counter()
+        ctx, size = self.ctx, self.size
+        camera = self.camera()
+        rig = Rig()
+        overlay = self._draw_overlays if (self.wire or self.whiskers) else None
+        two = self.split or self.diff
+        left_mode, right_mode = ("linear", "quadratic") if two else (self.mode, self.mode)
+        left = self.renderer.render_to(self.scene, camera, left_mode, size, rig, self.samples, tag="left",
+                                       overlay=overlay)  # fmt: skip
+        right = left
+        if two:
+            right = self.renderer.render_to(self.scene, camera, right_mode, size, rig, self.samples, tag="right",
+                                            overlay=overlay)  # fmt: skip
+        if self.display is None or self.display.size != tuple(size):
+            self.display = ctx.framebuffer(color_attachments=[ctx.texture(size, 4)])
+        self.display.use()
+        ctx.disable(__import__("moderngl").DEPTH_TEST)
+        for unit, tex in enumerate((left.color_attachments[0], right.color_attachments[0],
+                                    left.color_attachments[1], right.color_attachments[1])):  # fmt: skip
+            tex.use(location=unit)
+        prog = self.composite
+        for name, unit in (("u_left", 0), ("u_right", 1), ("u_left_normal", 2), ("u_right_normal", 3)):
+            if name in prog:
+                prog[name].value = unit
+        values = {"u_display": 2 if self.diff else (1 if self.split else 0), "u_split": self.split_at,
+                  "u_divider_px": 1.0 / size[0], "u_max_angle": DIFF_MAX_DEG, "u_background": BACKGROUND}  # fmt: skip
+        for name, value in values.items():
+            if name in prog:
+                prog[name].value = value
+        self.empty_vao.render(vertices=3)
+        ctx.copy_framebuffer(ctx.screen, self.display)
+        ctx.finish()
+        self.frame_ms = (time.perf_counter() - t0) * 1000
+        self.update_title()
+
+    def update_title(self):
+        import glfw
+
+        shown = "split linear | quadratic" if self.split else (f"diff 0-{DIFF_MAX_DEG:.0f} deg" if self.diff
+                                                               else self.mode)  # fmt: skip
+        extras = " ".join(n for n, on in (("wire", self.wire), ("whiskers", self.whiskers), ("rotate", self.rotate))
+                          if on)  # fmt: skip
+        title = (f"phong-revisited - {shown} - {self.mesh_path.name} - {self.mesh.n_faces} faces - "
+                 f"{self.frame_ms:.1f} ms {extras}")  # fmt: skip
+        if self.title_note:
+            title += f" - {self.title_note}"
+        glfw.set_window_title(self.window, title)
+
+    def screenshot(self, path=None) -> Path:
+        """Write what the window shows (the display framebuffer) as PNG."""
+        from app.render.images import write_image
+
+        if self.display is None:  # a key replayed before the first frame
+            self.render()
+        if path is None:
+            self.shots += 1
+            path = Path(f"screenshot-{self.mesh_path.stem}-{self.mode}-{self.shots:03d}.png")
+        w, h = self.size
+        pixels = np.frombuffer(self.display.read(components=4), dtype=np.uint8).reshape(h, w, 4)[::-1]
+        write_image(path, pixels.astype(np.float32) / 255.0)
+        print(f"saved {path}", flush=True)
+        return Path(path)
+
+    # ------------------------------------------------------------------ input
+    def key(self, name: str) -> bool:
+        """Apply one key (by name); False when the viewer should quit."""
+        if name == "esc":
+            return False
+        if name == "space":
+            self.mode = "quadratic" if self.mode != "quadratic" else "linear"
+            self.split = self.diff = False
+        elif name in ("1", "2", "3", "4"):
+            self.mode = MODES[int(name) - 1]
+            self.split = self.diff = False
+        elif name == "s":
+            self.split, self.diff = not self.split, False
+        elif name == "d":
+            self.diff, self.split = not self.diff, False
+        elif name == "w":
+            self.wire = not self.wire
+        elif name == "n":
+            self.whiskers = not self.whiskers
+        elif name == "r":
+            self.rotate = not self.rotate
+        elif name == "f":
+            self.zoom, self.pan = 1.0, np.zeros(3)
+        elif name == "p":
+            self.screenshot()
+        elif name == "o":
+            self.open_next()
+        elif name == "h":
+            print(KEYS_HELP, flush=True)
+        elif name.startswith("drop:"):
+            self.load(name[5:])
+        else:
+            print(f"phong-revisited: unknown key {name!r} (h lists the keys)", file=sys.stderr, flush=True)
+        return True
+
+    def open_next(self):
+        from app.meshio import READERS
+
+        files = sorted(p for p in self.mesh_path.parent.iterdir() if p.suffix.lower() in READERS)
+        if not files:
+            return
+        i = files.index(self.mesh_path) if self.mesh_path in files else -1
+        self.load(files[(i + 1) % len(files)])
+
+    def mouse_drag(self, x0, y0, x1, y1, button, shift):
+        w, h = self.window_size()
+        if button == 0 and not shift:
+            if self.split and abs(x0 / w - self.split_at) < 0.01:
+                self.split_at = float(np.clip(x1 / w, 0.02, 0.98))
+                return
+            q = _quaternion_rotation(arcball_point(x0, y0, w, h), arcball_point(x1, y1, w, h))
+            self.basis = turn(self.basis, q)
+        else:
+            cam = self.camera()
+            scale = 2 * np.linalg.norm(cam.eye - cam.target) * np.tan(np.radians(cam.fov_y_deg) / 2) / h
+            self.pan -= ((x1 - x0) * self.basis[0] - (y1 - y0) * self.basis[1]) * scale
+
+    def window_size(self):
+        import glfw
+
+        return glfw.get_window_size(self.window)
+
+
+def _key_names():
+    import glfw
+
+    names = {glfw.KEY_SPACE: "space", glfw.KEY_ESCAPE: "esc"}
+    for ch in "1234sdwnrfpoh":
+        names[getattr(glfw, f"KEY_{ch.upper()}")] = ch
+    return names
+
+
+def parse_keys(text: str) -> list[str]:
+    keys = text.split()
+    valid = {"space", "esc", "1", "2", "3", "4", *"sdwnrfpoh"}
+    for k in keys:
+        if k not in valid and not k.startswith("drop:"):
+            raise PhongError(f"--keys: unknown key {k!r}, expected one of {' '.join(sorted(valid))} or drop:PATH")
+    return keys
+
+
+def open_window(size, title):
+    """A glfw window with an OpenGL 3.3 core context, or PhongError saying what to do."""
+    import os
+
+    import glfw
+
+    glfw.ERROR_REPORTING = "ignore"
+    hint = ("the viewer needs a display; for images without one use `phong-revisited render`, "
+            "or run it under a virtual X server: xvfb-run -a phong-revisited view ...")  # fmt: skip
+    if not glfw.init():
+        err = glfw.get_error()[1]
+        detail = err.decode(errors="replace") if isinstance(err, bytes) else (err or "")
+        where = "DISPLAY is not set" if not os.environ.get("DISPLAY") and not os.environ.get("WAYLAND_DISPLAY") \
+            else f"glfw could not start ({detail})"  # fmt: skip
+        raise PhongError(f"no display: {where}; {hint}")
+    glfw.window_hint(glfw.CONTEXT_VERSION_MAJOR, 3)
+    glfw.window_hint(glfw.CONTEXT_VERSION_MINOR, 3)
+    glfw.window_hint(glfw.OPENGL_PROFILE, glfw.OPENGL_CORE_PROFILE)
+    glfw.window_hint(glfw.OPENGL_FORWARD_COMPAT, True)
+    window = glfw.create_window(size[0], size[1], title, None, None)
+    if not window:
+        glfw.terminate()
+        raise PhongError(f"no OpenGL 3.3 window could be opened; {hint}")
+    glfw.make_context_current(window)
+    glfw.swap_interval(0)
+    return window
+
+
+def run(args) -> int:
+    import glfw
+
+    from app.render.command import parse_size
+    from app.render.lights import parse_vector
+
+    if args.mode not in MODES:
+        raise PhongError(f"--mode {args.mode!r}: expected one of {', '.join(MODES)}")
+    size = parse_size(args.size)
+    view = parse_vector(args.view, 2, "--view")
+    keys = parse_keys(args.keys)
+    if args.exit_after is not None and args.exit_after < 1:
+        raise PhongError(f"--exit-after {args.exit_after}: expected at least 1 frame")
+    if args.screenshot and Path(args.screenshot).suffix.lower() != ".png":
+        raise PhongError(f"{args.screenshot}: expected a .png file for the screenshot")
+    if not Path(args.mesh).exists():
+        raise PhongError(f"{args.mesh}: no such file")
+    window = open_window(size, "phong-revisited")
+    try:
+        viewer = Viewer(window, glfw.get_framebuffer_size(window), args.mesh, args.mode, view, args.samples,
+                        args.normals)  # fmt: skip
+        _install_callbacks(window, viewer)
+        for k in keys:
+            if not viewer.key(k):
+                return 0
+        frames = 0
+        last = time.perf_counter()
+        while not glfw.window_should_close(window):
+            now = time.perf_counter()
+            if viewer.rotate:  # turn the object 30 degrees a second about +y (at least a step a frame)
+                viewer.basis = viewer.basis @ _y_rotation(30.0 * max(min(now - last, 0.1), 1 / 60))
+            last = now
+            viewer.render()
+            glfw.swap_buffers(window)
+            frames += 1
+            if args.exit_after is not None and frames >= args.exit_after:
+                break
+            glfw.poll_events()
+            if viewer.quit:
+                break
+        if args.screenshot:
+            viewer.screenshot(args.screenshot)
+    finally:
+        glfw.terminate()
+    return 0
+
+
+def _y_rotation(deg: float) -> np.ndarray:
+    a = np.radians(deg)
+    c, s = np.cos(a), np.sin(a)
+    return np.array([[c, 0.0, -s], [0.0, 1.0, 0.0], [s, 0.0, c]])
+
+
+def _install_callbacks(window, viewer: Viewer) -> None:
+    import glfw
+
+    names = _key_names()
+    viewer.quit = False
+
+    def on_key(win, key, scancode, action, mods):
+        if action == glfw.PRESS and key in names:
+            if not viewer.key(names[key]):
+                viewer.quit = True
+
+    def on_button(win, button, action, mods):
+        if action == glfw.PRESS:
+            x, y = glfw.get_cursor_pos(win)
+            viewer.drag = (x, y, 0 if button == glfw.MOUSE_BUTTON_LEFT else 1, bool(mods & glfw.MOD_SHIFT))
+        else:
+            viewer.drag = None
+
+    def on_move(win, x, y):
+        if viewer.drag is not None:
+            x0, y0, button, shift = viewer.drag
+            viewer.mouse_drag(x0, y0, x, y, button, shift)
+            viewer.drag = (x, y, button, shift)
+
+    def on_scroll(win, dx, dy):
+        viewer.zoom = float(np.clip(viewer.zoom * 1.1**dy, 0.05, 50.0))
+
+    def on_resize(win, w, h):
+        if w > 0 and h > 0:
+            viewer.size = (w, h)
+
+    def on_drop(win, paths):
+        if paths:
+            viewer.load(paths[0])
+
+    glfw.set_key_callback(window, on_key)
+    glfw.set_mouse_button_callback(window, on_button)
+    glfw.set_cursor_pos_callback(window, on_move)
+    glfw.set_scroll_callback(window, on_scroll)
+    glfw.set_framebuffer_size_callback(window, on_resize)
+    glfw.set_drop_callback(window, on_drop)

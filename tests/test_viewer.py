@@ -1,0 +1,183 @@
+"""The viewer under Xvfb: its screenshot is the headless render, and every key does what
+it says. Skipped, with the reason, where no X server can be started (outside CI)."""
+
+import os
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+from conftest import REAL_MESHES, ROOT
+
+from app.render.images import read_image
+from app.viewer import BACKGROUND, DEFAULT_MESH
+
+SIZE = (240, 180)
+VIEW = (30.0, 20.0)
+
+
+@pytest.fixture(scope="module")
+def display():
+    xvfb = shutil.which("Xvfb")
+    if xvfb is None:
+        if os.environ.get("CI"):
+            pytest.fail("Xvfb is missing in CI (.ci/run installs it)")
+        pytest.skip("no X server: install xvfb (Debian: apt-get install xvfb) to run the viewer tests")
+    for n in range(91, 120):
+        if not Path(f"/tmp/.X11-unix/X{n}").exists() and not Path(f"/tmp/.X{n}-lock").exists():
+            break
+    proc = subprocess.Popen([xvfb, f":{n}", "-screen", "0", "1024x768x24", "-nolisten", "tcp"],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)  # fmt: skip
+    for _ in range(50):
+        if Path(f"/tmp/.X11-unix/X{n}").exists():
+            break
+        time.sleep(0.1)
+    else:
+        proc.kill()
+        pytest.skip("Xvfb did not start")
+    yield f":{n}"
+    proc.terminate()
+    proc.wait(timeout=10)
+
+
+def view(display, tmp_path, *args, mesh=DEFAULT_MESH, frames=2, name="shot.png"):
+    out = tmp_path / name
+    env = {**os.environ, "DISPLAY": display}
+    cmd = [sys.executable, "-m", "app", "view", str(mesh), "--size", f"{SIZE[0]}x{SIZE[1]}",
+           "--view", f"{VIEW[0]},{VIEW[1]}", "--exit-after", str(frames), "--screenshot", str(out), *args]  # fmt: skip
+    p = subprocess.run(cmd, capture_output=True, text=True, env=env, cwd=tmp_path, timeout=120)
+    assert p.returncode == 0, p.stderr
+    return read_image(out)[..., :3], p
+
+
+@pytest.fixture(scope="module")
+def headless(renderer):
+    """Headless renders of the default mesh, composited over the viewer's background."""
+    from app.meshio import load_mesh
+    from app.render.camera import orbit
+    from app.render.command import mesh_normals
+    from app.render.geometry import shading_geometry
+
+    mesh = load_mesh(DEFAULT_MESH)
+    n, s = mesh_normals(mesh, None)
+    geometry = shading_geometry(mesh, n, s)
+    scene = renderer.scene(geometry)
+    camera = orbit(geometry.centre, geometry.radius, *VIEW, SIZE[0] / SIZE[1])
+    out = {}
+    for mode in ("flat", "gouraud", "linear", "quadratic"):
+        f = renderer.render(scene, camera, mode, SIZE, samples=4)
+        a = f.beauty[..., 3:]
+        out[mode] = f.beauty[..., :3] * a + np.asarray(BACKGROUND) * (1 - a)
+        out[mode + "_normal"] = f.normal
+    return out
+
+
+def mad(a, b):
+    return float(np.abs(a - b).mean())
+
+
+def test_screenshot_equals_the_headless_render(display, tmp_path, headless):
+    shot, p = view(display, tmp_path, "--mode", "quadratic")
+    assert mad(shot, headless["quadratic"]) < 0.01
+    assert "loaded" in p.stdout
+
+
+@pytest.mark.parametrize(("keys", "start", "mode"), [
+    ("1", "quadratic", "flat"), ("2", "quadratic", "gouraud"), ("3", "quadratic", "linear"), ("4", "linear", "quadratic"),
+    ("space", "linear", "quadratic"), ("space space", "linear", "linear"),
+])  # fmt: skip
+def test_mode_keys(display, tmp_path, headless, keys, start, mode):
+    shot, _ = view(display, tmp_path, "--mode", start, "--keys", keys)
+    assert mad(shot, headless[mode]) < 0.01
+    other = "linear" if mode == "quadratic" else "quadratic"
+    assert mad(shot, headless[other]) > mad(shot, headless[mode])
+
+
+def test_split_view_is_linear_left_and_quadratic_right(display, tmp_path, headless):
+    shot, _ = view(display, tmp_path, "--keys", "s")
+    half = SIZE[0] // 2
+    assert mad(shot[:, : half - 3], headless["linear"][:, : half - 3]) < 0.01
+    assert mad(shot[:, half + 3 :], headless["quadratic"][:, half + 3 :]) < 0.01
+    assert mad(shot[:, half + 3 :], headless["linear"][:, half + 3 :]) > 0.01  # the halves really differ
+
+
+def test_difference_map_follows_the_angle_between_the_normals(display, tmp_path, headless):
+    shot, _ = view(display, tmp_path, "--keys", "d")
+    a, b = headless["linear_normal"], headless["quadratic_normal"]
+    both = (np.linalg.norm(a, axis=2) > 0.5) & (np.linalg.norm(b, axis=2) > 0.5)
+    angle = np.degrees(np.arccos(np.clip((a * b).sum(axis=2), -1, 1)))
+    lum = shot.mean(axis=2)
+    assert lum[both & (angle > 40)].mean() > 0.6  # large angles: bright end of the map
+    assert lum[both & (angle < 2)].mean() < 0.15  # agreement: black
+
+
+def test_wireframe_and_whiskers_draw_lines(display, tmp_path, headless):
+    plain, _ = view(display, tmp_path, name="a.png")
+    wire, _ = view(display, tmp_path, "--keys", "w", name="b.png")
+    whiskers, _ = view(display, tmp_path, "--keys", "n", name="c.png")
+    changed = np.abs(wire - plain).max(axis=2) > 0.1
+    assert changed.sum() > 200 and wire[changed].mean() < plain[changed].mean()  # dark lines
+    assert (np.abs(whiskers - plain).max(axis=2) > 0.1).sum() > 50
+
+
+def test_auto_rotate_turns_the_object(display, tmp_path):
+    """(On Suzanne: the Plate A model is a surface of revolution about the turning axis.)"""
+    mesh = REAL_MESHES / "suzanne.obj"
+    still, _ = view(display, tmp_path, frames=8, name="a.png", mesh=mesh)
+    turning, _ = view(display, tmp_path, "--keys", "r", frames=8, name="b.png", mesh=mesh)
+    assert mad(still, turning) > 0.005
+
+
+def test_p_saves_and_h_helps_and_esc_quits(display, tmp_path):
+    _, p = view(display, tmp_path, "--keys", "h p")
+    assert "space  toggle linear / quadratic" in p.stdout
+    saved = [line.split(" ", 1)[1] for line in p.stdout.splitlines() if line.startswith("saved screenshot-")]
+    assert saved and (tmp_path / saved[0]).exists()
+    env = {**os.environ, "DISPLAY": display}
+    t0 = time.perf_counter()
+    q = subprocess.run([sys.executable, "-m", "app", "view", "--exit-after", "100000", "--keys", "esc"],
+                       capture_output=True, text=True, env=env, timeout=60)  # fmt: skip
+    assert q.returncode == 0 and time.perf_counter() - t0 < 30
+
+
+def test_o_opens_the_next_mesh_in_the_folder(display, tmp_path):
+    folder = tmp_path / "m"
+    folder.mkdir()
+    for name in ("a_cube.off", "b_shared.STL"):
+        shutil.copy(REAL_MESHES / ("cube4-shuffled.off" if name.endswith("off") else "shared.STL"), folder / name)
+    _, p = view(display, tmp_path, "--keys", "o", mesh=folder / "a_cube.off")
+    assert f"loaded {folder / 'b_shared.STL'}" in p.stdout
+
+
+def test_a_broken_file_shows_the_error_and_keeps_the_mesh(display, tmp_path, headless):
+    bad = tmp_path / "broken.obj"
+    bad.write_text("v 0 0 0\nf 1 2 3\n")
+    shot, p = view(display, tmp_path, "--mode", "quadratic", "--keys", f"drop:{bad}")
+    assert "broken.obj:2: vertex index 2 out of range" in p.stderr and "keeping" in p.stderr
+    assert mad(shot, headless["quadratic"]) < 0.01
+
+
+def test_without_a_display_it_says_what_to_do(tmp_path):
+    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
+    p = subprocess.run([sys.executable, "-m", "app", "view"], capture_output=True, text=True, env=env, cwd=ROOT,
+                       timeout=60)  # fmt: skip
+    assert p.returncode == 2 and "render" in p.stderr and "xvfb-run" in p.stderr and "Traceback" not in p.stderr
+
+
+def test_arcball_drag_to_the_right_turns_the_object_about_the_view_up_axis():
+    from app.render.camera import orbit_basis
+    from app.viewer import _quaternion_rotation, arcball_point, turn
+
+    w, h = 400, 300
+    p1, p2 = arcball_point(200, 150, w, h), arcball_point(260, 150, w, h)
+    q = _quaternion_rotation(p1, p2)
+    np.testing.assert_allclose(q @ p1, p2, atol=1e-12)
+    basis = orbit_basis(0.0, 0.0)  # looking down -z, up +y
+    new = turn(basis, q)
+    np.testing.assert_allclose(new[1], basis[1], atol=1e-12)  # the up axis stays
+    # the object's +x side turned towards the viewer: the camera's right axis now has -z
+    assert new[0][2] < -0.1
+    np.testing.assert_allclose(new @ new.T, np.eye(3), atol=1e-12)
