@@ -86,8 +86,8 @@ def test_screenshot_equals_the_headless_render(display, tmp_path, headless):
 
 
 @pytest.mark.parametrize(("keys", "start", "mode"), [
-    ("1", "quadratic", "flat"), ("2", "quadratic", "gouraud"), ("3", "quadratic", "linear"), ("4", "linear", "quadratic"),
-    ("space", "linear", "quadratic"), ("space space", "linear", "linear"),
+    ("1", "quadratic", "flat"), ("2", "quadratic", "gouraud"), ("3", "quadratic", "linear"),
+    ("4", "linear", "quadratic"), ("space", "linear", "quadratic"), ("space space", "linear", "linear"),
 ])  # fmt: skip
 def test_mode_keys(display, tmp_path, headless, keys, start, mode):
     shot, _ = view(display, tmp_path, "--mode", start, "--keys", keys)
@@ -178,6 +178,7 @@ def test_arcball_drag_to_the_right_turns_the_object_about_the_view_up_axis():
     basis = orbit_basis(0.0, 0.0)  # looking down -z, up +y
     new = turn(basis, q)
     np.testing.assert_allclose(new[1], basis[1], atol=1e-12)  # the up axis stays
-    # the object's +x side turned towards the viewer: the camera's right axis now has -z
-    assert new[0][2] < -0.1
+    # the object's front (world +z, facing the viewer) moved right with the mouse: world +z
+    # now has a component along the camera's right axis
+    assert new[0][2] > 0.1
     np.testing.assert_allclose(new @ new.T, np.eye(3), atol=1e-12)
