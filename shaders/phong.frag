@@ -25,7 +25,9 @@ in vec3 f_color;
 flat in vec3 f_b[4];
 #elif MODE == MODE_QUADRATIC
 in vec2 f_lambda;
-flat in vec3 f_b[3];
+flat in vec3 f_b01;
+flat in vec3 f_b12;
+flat in vec3 f_b20;
 #endif
 uniform vec3 u_eye;
 layout(location = 0) out vec4 out_beauty;
@@ -55,7 +57,7 @@ void main() {
     vec3 field = f_normal;  // sum l_i n_i, from the rasterizer
   #if MODE == MODE_QUADRATIC
     vec3 l = vec3(1.0 - f_lambda.x - f_lambda.y, f_lambda);
-    field -= (l.x * l.y) * f_b[0] + (l.y * l.z) * f_b[1] + (l.z * l.x) * f_b[2];
+    field -= (l.x * l.y) * f_b01 + (l.y * l.z) * f_b12 + (l.z * l.x) * f_b20;
   #endif
     vec3 n = normalize(field);
 #endif

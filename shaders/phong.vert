@@ -5,6 +5,7 @@
 //
 // The normal matrix is linear, so transforming n_i and b here and interpolating in world
 // space gives exactly the normal matrix applied to the object-space interpolant.
+#include "modes.glsl"
 #include "interpolation.glsl"
 in vec3 in_position;
 in vec3 in_normal;
@@ -19,6 +20,10 @@ out vec3 g_b;             // world space, for the edge to the next corner
 void main() {
     g_world = (u_model * vec4(in_position, 1.0)).xyz;
     g_normal = u_normal_matrix * in_normal;
+#if MODE == MODE_QUADRATIC
     g_b = u_normal_matrix * edge_b(in_normal, in_next_normal, in_edge);
+#else
+    g_b = vec3(0.0);  // only the quadratic mode needs the edge quadratics
+#endif
     gl_Position = u_mvp * vec4(in_position, 1.0);
 }

@@ -135,3 +135,18 @@ def test_render_bad_meshes(tmp_path):
         assert p.returncode == 2 and message in p.stderr and "Traceback" not in p.stderr
     p = run("render", REAL_MESHES / "cube4-shuffled.off", "-o", tmp_path / "x.png", "--normals", "file")
     assert p.returncode == 2 and "has no normals" in p.stderr
+
+
+def test_no_gl_context_says_what_to_install(monkeypatch):
+    import moderngl
+
+    from app.render import context
+
+    def refuse(*args, **kwargs):
+        raise Exception("eglGetDisplay failed")  # what moderngl raises without EGL
+
+    monkeypatch.setattr(moderngl, "create_standalone_context", refuse)
+    with pytest.raises(context.NoContextError) as info:
+        context.create_headless_context()
+    message = str(info.value)
+    assert "eglGetDisplay failed" in message and "libegl-mesa0" in message and "libgl1-mesa-dri" in message

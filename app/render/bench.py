@@ -14,15 +14,18 @@ import time
 
 import numpy as np
 
-ROUNDS = 15
-FRAMES_PER_ROUND = 4
+ROUNDS = 60
 
 
 def add_parser(bsub) -> None:
     p = bsub.add_parser("render", help="frame time of quadratic vs linear shading")
     p.add_argument("--size", default="1280x960", metavar="WxH", help="frame size (default 1280x960)")
-    p.add_argument("--rounds", type=int, default=ROUNDS, help=f"interleaved rounds (default {ROUNDS})")
-    p.add_argument("--frames", type=int, default=FRAMES_PER_ROUND, help="frames per mode per round")
+    p.add_argument(
+        "--rounds",
+        type=int,
+        default=ROUNDS,
+        help=f"rounds of one frame per mode, the order rotating each round (default {ROUNDS})",
+    )
     p.add_argument("--subdivisions", type=int, default=5, help="icosphere subdivisions (5: 20,480 faces)")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(run=run)
@@ -55,19 +58,22 @@ def run(args) -> int:
 
     def frame_ms(pipeline, mode):
         fbo.use()
-        renderer.draw(scene, camera, mode, rig, pipeline)  # warm: compiles the variant
         ctx.finish()
         t0 = time.perf_counter()
-        for _ in range(args.frames):
-            fbo.clear(0, 0, 0, 0, depth=1.0)
-            renderer.draw(scene, camera, mode, rig, pipeline)
+        fbo.clear(0, 0, 0, 0, depth=1.0)
+        renderer.draw(scene, camera, mode, rig, pipeline)
         ctx.finish()
-        return (time.perf_counter() - t0) * 1000 / args.frames
+        return (time.perf_counter() - t0) * 1000
 
+    for pipeline, mode in modes.values():  # warm: compile every variant first
+        frame_ms(pipeline, mode)
+    # One frame per mode per round, the order rotating, so that the machine's drifts (this
+    # is a shared machine) fall on every mode alike.
     samples = {name: [] for name in modes}
-    for _ in range(args.rounds):
-        for name, (pipeline, mode) in modes.items():
-            samples[name].append(frame_ms(pipeline, mode))
+    names = list(modes)
+    for r in range(args.rounds):
+        for name in names[r % 3 :] + names[: r % 3]:
+            samples[name].append(frame_ms(*modes[name]))
     medians = {name: statistics.median(v) for name, v in samples.items()}
     coverage = float(np.mean(renderer.render(scene, camera, "linear", size, rig).coverage))
     result = {
