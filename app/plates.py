@@ -144,7 +144,7 @@ def run(args) -> int:
     factors = {s.name: finer_factor(s) for s in surfaces}
     write_table(out, rows, factors)
     summary["finer_linear_mesh_needed"] = {k: (v if np.isfinite(v) else None) for k, v in factors.items()}
-    summary["seconds"] = time.perf_counter() - t0
+    # (no timings in the file: the committed screenshots/ are exactly what the command writes)
     with atomic_output(out / "plates.json", "w") as fh:
         json.dump(summary, fh, indent=2)
         fh.write("\n")
@@ -155,5 +155,5 @@ def run(args) -> int:
               f"quadratic {s['rmse_quadratic']:.4f} (flat {s['rmse_flat']:.4f}) over {s['pixels']} pixels")  # fmt: skip
     print(markdown([r for r in rows if r.faces == "quad" and r.normals == "exact"], factors))
     written = sorted(p.name for p in out.iterdir() if p.suffix in (".png", ".csv", ".md", ".json"))
-    print(f"wrote {len(written)} files to {out}/: {', '.join(written)} in {summary['seconds']:.1f} s")
+    print(f"wrote {len(written)} files to {out}/: {', '.join(written)} in {time.perf_counter() - t0:.1f} s")
     return 0
