@@ -115,13 +115,6 @@ class PolygonMesh:
         nxt[self.face_offsets[1:][nonempty] - 1] = self.face_offsets[:-1][nonempty]
         return nxt
 
-    @cached_property
-    def corner_prev(self) -> np.ndarray:
-        """(C,) int64: the previous corner of the same face (cyclically)."""
-        prev = np.empty(self.n_corners, dtype=np.int64)
-        prev[self.corner_next] = np.arange(self.n_corners, dtype=np.int64)
-        return prev
-
     def faces_list(self) -> list[list[int]]:
         """The faces as Python lists (for tests and small meshes only)."""
         o = self.face_offsets
