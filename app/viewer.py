@@ -9,6 +9,7 @@ they are what the window shows.
 
 from __future__ import annotations
 
+import argparse
 import sys
 import time
 from pathlib import Path
@@ -40,7 +41,7 @@ def add_parser(sub) -> None:
         "view",
         help="interactive viewer with the shading toggle (glfw window)",
         description="Open a window on MESH (default: the Plate A model).\n\n" + KEYS_HELP,
-        formatter_class=__import__("argparse").RawDescriptionHelpFormatter,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     p.add_argument("mesh", nargs="?", default=str(DEFAULT_MESH), metavar="MESH", help="OBJ, OFF, PLY or STL file")
     p.add_argument("--mode", default="quadratic", help=f"shading: {', '.join(MODES)} (default quadratic)")
@@ -190,6 +191,8 @@ class Viewer:
                 self.overlay_vaos[name].render(moderngl.LINES)
 
     def render(self):
+        import moderngl
+
         from app.render.lights import Rig
 
         t0 = time.perf_counter()
@@ -208,7 +211,7 @@ class Viewer:
         if self.display is None or self.display.size != tuple(size):
             self.display = ctx.framebuffer(color_attachments=[ctx.texture(size, 4)])
         self.display.use()
-        ctx.disable(__import__("moderngl").DEPTH_TEST)
+        ctx.disable(moderngl.DEPTH_TEST)
         for unit, tex in enumerate((left.color_attachments[0], right.color_attachments[0],
                                     left.color_attachments[1], right.color_attachments[1])):  # fmt: skip
             tex.use(location=unit)
