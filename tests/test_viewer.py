@@ -184,43 +184,12 @@ def test_arcball_drag_to_the_right_turns_the_object_about_the_view_up_axis():
     np.testing.assert_allclose(new @ new.T, np.eye(3), atol=1e-12)
 
 
-def test_mouse_zoom_and_resize_in_a_real_window(display, tmp_path, monkeypatch):
-    """Drive the viewer's mouse handlers in-process on Xvfb: orbit, pan, the split divider,
-    zoom and a resize each change what is drawn, and nothing breaks."""
-    import glfw
-
-    from app.viewer import Viewer, open_window
-
-    monkeypatch.setenv("DISPLAY", display)
-    window = open_window(SIZE, "test")
-    try:
-        v = Viewer(window, glfw.get_framebuffer_size(window), REAL_MESHES / "suzanne.obj", "quadratic", VIEW, 1, None)
-        w, h = glfw.get_window_size(window)
-
-        def shot(name):
-            v.render()
-            return read_image(v.screenshot(tmp_path / name))[..., :3]
-
-        start = shot("a.png")
-        v.mouse_drag(w / 2, h / 2, w / 2 + 30, h / 2, 0, False)  # orbit
-        orbited = shot("b.png")
-        assert mad(start, orbited) > 0.005
-        v.mouse_drag(w / 2, h / 2, w / 2 + 30, h / 2, 1, False)  # pan
-        assert np.linalg.norm(v.pan) > 0
-        v.key("f")
-        assert np.linalg.norm(v.pan) == 0 and v.zoom == 1.0
-        v.key("s")
-        v.mouse_drag(0.5 * w, h / 2, 0.7 * w, h / 2, 0, False)  # the divider follows the mouse
-        assert abs(v.split_at - 0.7) < 1e-9
-        v.key("s")
-        v.zoom = 2.0
-        zoomed = shot("c.png")
-
-        def covered(img):
-            return (np.abs(img - np.asarray(BACKGROUND)) > 0.02).any(axis=2).mean()
-
-        assert covered(zoomed) > 1.5 * covered(orbited)
-        v.size = (SIZE[0] + 60, SIZE[1] + 20)
-        assert shot("d.png").shape[:2] == (SIZE[1] + 20, SIZE[0] + 60)
-    finally:
-        glfw.terminate()
+def test_mouse_zoom_and_resize_in_a_real_window(display, tmp_path):
+    """Drive the viewer's mouse handlers on Xvfb: orbit, pan, the split divider, zoom and a
+    resize each change what is drawn, and nothing breaks. (In a child process: a GLX
+    context in this process would unsettle the tests' EGL context.)"""
+    env = {**os.environ, "DISPLAY": display}
+    p = subprocess.run([sys.executable, str(Path(__file__).with_name("viewer_drive.py")), str(tmp_path)],
+                       capture_output=True, text=True, env=env, cwd=ROOT, timeout=120)  # fmt: skip
+    assert p.returncode == 0, p.stdout + p.stderr
+    assert "mouse, zoom and resize: ok" in p.stdout
