@@ -20,7 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from app.mesh import PolygonMesh
-from app.normals.edges import EdgeTable, concat_ranges
+from app.normals.edges import EdgeTable, multi_use_edges, two_use_edges
 from app.normals.face_normals import FaceNormals
 from app.normals.signed_union import signed_components
 
@@ -95,19 +95,15 @@ def _closed_classes(mesh, edges, face_class, n_classes) -> np.ndarray:
     # Edges with one use are boundaries; with two, the class(es) of the two faces.
     one = np.flatnonzero(edges.uses == 1)
     open_[face_class[cf[edges.use_corners[edges.use_start[one]]]]] = True
-    two = np.flatnonzero(edges.uses == 2)
-    s = edges.use_start[two]
-    k1 = face_class[cf[edges.use_corners[s]]]
-    k2 = face_class[cf[edges.use_corners[s + 1]]]
+    _, c1, c2 = two_use_edges(edges)
+    k1, k2 = face_class[cf[c1]], face_class[cf[c2]]
     split = k1 != k2
     open_[k1[split]] = True
     open_[k2[split]] = True
     # Edges with three or more uses: count the uses of each class on each of them.
-    multi = np.flatnonzero(edges.uses >= 3)
-    if len(multi):
-        idx = concat_ranges(edges.use_start[multi], edges.uses[multi])
-        e = np.repeat(multi, edges.uses[multi])
-        k = face_class[cf[edges.use_corners[idx]]]
+    e, corner = multi_use_edges(edges)
+    if len(e):
+        k = face_class[cf[corner]]
         pair, count = np.unique(e * np.int64(n_classes) + k, return_counts=True)
         open_[(pair % n_classes)[count != 2]] = True
     return ~open_

@@ -122,7 +122,7 @@ def _edge_kernel(a, b, n_vertices):
     return corner_edge, order, starts[: n_edges + 1].copy(), verts[:n_edges].copy()
 
 
-def two_use_edges(mesh: PolygonMesh, edges: EdgeTable):
+def two_use_edges(edges: EdgeTable):
     """Edges with exactly two corner-edges, and those two corners.
 
     Returns
@@ -133,6 +133,18 @@ def two_use_edges(mesh: PolygonMesh, edges: EdgeTable):
     s = edges.use_start[edge]
     u, w = edges.use_corners[s], edges.use_corners[s + 1]
     return edge, np.minimum(u, w), np.maximum(u, w)
+
+
+def multi_use_edges(edges: EdgeTable):
+    """Every use of the edges with three or more corner-edges (non-manifold edges).
+
+    Returns
+    -------
+    edge : (U,) int64, the edge of each use; corner : (U,) int64, its corner-edge
+    """
+    multi = np.flatnonzero(edges.uses >= 3)
+    idx = concat_ranges(edges.use_start[multi], edges.uses[multi])
+    return np.repeat(multi, edges.uses[multi]), edges.use_corners[idx]
 
 
 def good_neighbour_edges(mesh: PolygonMesh, edges: EdgeTable):
@@ -146,7 +158,7 @@ def good_neighbour_edges(mesh: PolygonMesh, edges: EdgeTable):
     -------
     edge : (G,) int64, the good edges; c1, c2 : (G,) int64, their two corner-edges
     """
-    edge, c1, c2 = two_use_edges(mesh, edges)
+    edge, c1, c2 = two_use_edges(edges)
     cf = mesh.corner_face
     f1, f2 = cf[c1], cf[c2]
     keep = f1 != f2
@@ -159,11 +171,9 @@ def good_neighbour_edges(mesh: PolygonMesh, edges: EdgeTable):
 
     # Two faces that share a 2-use edge and an edge with three or more uses: rare (both
     # faces touch a non-manifold edge), so only those candidates are checked, by lookup.
-    multi = np.flatnonzero(edges.uses >= 3)
-    if len(multi):
-        use_edge = np.repeat(multi, edges.uses[multi])
-        idx = concat_ranges(edges.use_start[multi], edges.uses[multi])
-        use_face = cf[edges.use_corners[idx]]
+    use_edge, use_corner = multi_use_edges(edges)
+    if len(use_edge):
+        use_face = cf[use_corner]
         touches = np.zeros(mesh.n_faces, dtype=bool)
         touches[use_face] = True
         n_e = np.int64(max(edges.n_edges, 1))
