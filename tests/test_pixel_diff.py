@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import REAL_MESHES
+from conftest import REAL_MESHES, ROOT
 from render_helpers import render
 
 from app.meshio import load_mesh
@@ -56,10 +56,19 @@ def check(name, actual, request):
         REFERENCES.mkdir(exist_ok=True)
         write_image(ref_path, actual)
         pytest.skip(f"regenerated {ref_path}")
-    assert ref_path.exists(), f"{ref_path} missing: run pytest {__file__} --regenerate-references"
+    assert_matches(name, actual, ref_path, f"pytest {__file__} --regenerate-references")
+
+
+def quantize(image: np.ndarray) -> np.ndarray:
+    """What a PNG can hold: the image rounded to 8 bits."""
+    return np.round(np.clip(image, 0, 1) * 255) / 255
+
+
+def assert_matches(name: str, actual: np.ndarray, ref_path: Path, regenerate: str) -> None:
+    """Compare with a reference PNG; on failure write the actual image and the difference."""
+    assert ref_path.exists(), f"{ref_path} missing: run {regenerate}"
     reference = read_image(ref_path)
-    # compare what the PNG can hold: the actual image quantized as it would be written
-    quantized = np.round(np.clip(actual, 0, 1) * 255) / 255
+    quantized = quantize(actual)
     result = compare(quantized, reference, FAIL, WARN)
     n_pixels = reference.shape[0] * reference.shape[1]
     ok = result.nfail <= MAX_FAIL_FRACTION * n_pixels and result.meanerror < MAX_MEAN
@@ -69,8 +78,8 @@ def check(name, actual, request):
         diff = np.abs(quantized - reference)
         write_image(FAILURES / f"{name}_diff.png", np.concatenate([diff[..., :3] * 8, np.ones_like(diff[..., :1])], 2))
     assert ok, (
-        f"{name}: {result.nfail} pixels over {FAIL:.4f}, mean error {result.meanerror:.5f}, max {result.maxerror:.4f}; "
-        f"actual and difference written to {FAILURES}"
+        f"{name}: {result.nfail} pixels over {FAIL:.4f} against {ref_path}, mean error {result.meanerror:.5f}, "
+        f"max {result.maxerror:.4f}; actual and difference written to {FAILURES} (intended? run {regenerate})"
     )
 
 
@@ -86,21 +95,8 @@ def test_a_wrong_mode_fails_the_comparison(renderer, request):
         pytest.skip("regenerating")
     actual = suzanne(renderer, "linear").beauty
     reference = read_image(REFERENCES / "suzanne_quadratic.png")
-    result = compare(np.round(actual * 255) / 255, reference, FAIL, WARN)
+    result = compare(quantize(actual), reference, FAIL, WARN)
     assert result.nfail > 10 * MAX_FAIL_FRACTION * reference.shape[0] * reference.shape[1]
-
-
-def compare_with_screenshot(name: str, actual: np.ndarray) -> None:
-    ref_path = Path(__file__).resolve().parent.parent / "screenshots" / f"{name}.png"
-    assert ref_path.exists(), f"{ref_path} missing: run phong-revisited plates"
-    reference = read_image(ref_path)
-    quantized = np.round(np.clip(actual, 0, 1) * 255) / 255
-    result = compare(quantized, reference, FAIL, WARN)
-    ok = result.nfail <= MAX_FAIL_FRACTION * reference.shape[0] * reference.shape[1] and result.meanerror < MAX_MEAN
-    if not ok:
-        FAILURES.mkdir(exist_ok=True)
-        write_image(FAILURES / f"{name}_actual.png", quantized)
-    assert ok, f"{name}: {result.nfail} pixels differ from screenshots/{name}.png (mean {result.meanerror:.5f})"
 
 
 @pytest.mark.parametrize("plate", ["plate_a", "plate_b"])
@@ -110,4 +106,5 @@ def test_committed_screenshots_are_what_the_plates_command_renders(renderer, pla
 
     coarse, dense = getattr(models, plate)()
     for panel, frame in plates.render_panels(renderer, coarse, dense).items():
-        compare_with_screenshot(f"{plate}_{panel}", frame.beauty)
+        name = f"{plate}_{panel}"
+        assert_matches(name, frame.beauty, ROOT / "screenshots" / f"{name}.png", "phong-revisited plates")
