@@ -10,7 +10,6 @@ import argparse
 import json
 import sys
 import time
-import warnings
 from pathlib import Path
 
 from app.errors import PhongError
@@ -87,7 +86,7 @@ def _number(text: str) -> float:
 
 
 def _run_normals(args) -> int:
-    from app.meshio import WRITERS, load_mesh, save_mesh
+    from app.meshio import WRITERS, load_mesh_reporting, save_mesh
     from app.normals import compute_normals
 
     inputs = [Path(p) for p in args.inputs]
@@ -113,11 +112,7 @@ def _run_normals(args) -> int:
     progress = _progress(len(inputs), several)
     for src, dst in zip(inputs, targets, strict=True):
         t0 = time.perf_counter()
-        with warnings.catch_warnings(record=True) as caught:
-            warnings.simplefilter("always")
-            mesh = load_mesh(src, args.weld)
-        for w in caught:
-            print(f"phong-revisited: warning: {w.message}", file=sys.stderr)
+        mesh = load_mesh_reporting(src, args.weld)
         result = compute_normals(mesh, args.weights, args.crease)
         save_mesh(dst, mesh, result)
         report = {"input": str(src), "output": str(dst), **result.stats}

@@ -126,16 +126,12 @@ class Viewer:
     # ------------------------------------------------------------------ mesh
     def load(self, path) -> bool:
         """Load a mesh; on error say so and keep the current one."""
-        from app.meshio import load_mesh
+        from app.meshio import load_mesh_reporting
         from app.render.command import mesh_normals
         from app.render.geometry import shading_geometry
 
         try:
-            import warnings
-
-            with warnings.catch_warnings(record=True):
-                warnings.simplefilter("always")
-                mesh = load_mesh(path)
+            mesh = load_mesh_reporting(path)
             normals, signs = mesh_normals(mesh, self.normals_source)
             geometry = shading_geometry(mesh, normals, signs)
         except PhongError as exc:

@@ -119,3 +119,11 @@ def test_written_normals_equal_the_library_call(tmp_path):
     r = compute_normals(mesh)
     back = load_mesh(out)
     np.testing.assert_allclose(back.corner_normals, r.corner_normal, atol=1e-5)  # written with 6 decimals
+
+
+def test_a_missing_material_library_is_one_warning_line(tmp_path):
+    src = tmp_path / "m.obj"
+    src.write_text("mtllib gone.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl red\nf 1 2 3\n")
+    p = run("normals", src, "-o", tmp_path / "o.obj")
+    assert p.returncode == 0, p.stderr
+    assert p.stderr.count("phong-revisited: warning:") == 1 and "gone.mtl" in p.stderr

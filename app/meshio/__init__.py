@@ -33,6 +33,20 @@ def load_mesh(path: str | Path, weld_tolerance: float | None = None) -> PolygonM
     return mesh
 
 
+def load_mesh_reporting(path: str | Path, weld_tolerance: float | None = None) -> PolygonMesh:
+    """``load_mesh`` for the commands: what the reader warns about (a missing ``.mtl``)
+    goes to stderr as one ``phong-revisited: warning:`` line each."""
+    import sys
+    import warnings
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        mesh = load_mesh(path, weld_tolerance)
+    for w in caught:
+        print(f"phong-revisited: warning: {w.message}", file=sys.stderr)
+    return mesh
+
+
 def save_mesh(path: str | Path, mesh: PolygonMesh, result) -> None:
     """Write ``mesh`` with the normals of ``result`` (an :class:`app.normals.NormalsResult`).
 

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import sys
-import warnings
 from pathlib import Path
 
 import numpy as np
@@ -114,7 +112,7 @@ def mesh_normals(mesh, source: str | None, weights="angle", crease=None):
 
 
 def run(args) -> int:
-    from app.meshio import load_mesh
+    from app.meshio import load_mesh_reporting
     from app.render.camera import orbit
     from app.render.geometry import shading_geometry
     from app.render.images import write_image
@@ -133,11 +131,7 @@ def run(args) -> int:
     if not out.parent.is_dir() and str(out.parent):
         raise PhongError(f"{out}: cannot write: folder {out.parent} does not exist")
     rig = rig_from_args(args)
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        mesh = load_mesh(args.mesh)
-    for w in caught:
-        print(f"phong-revisited: warning: {w.message}", file=sys.stderr)
+    mesh = load_mesh_reporting(args.mesh)
     normals, signs = mesh_normals(mesh, args.normals, args.weights, args.crease)
     renderer = Renderer()
     geometry = shading_geometry(mesh, normals, signs)
