@@ -190,6 +190,7 @@ class Viewer:
         import moderngl
 
         from app.render.lights import Rig
+        from app.render.shaders import set_uniforms
 
         t0 = time.perf_counter()
         ctx, size = self.ctx, self.size
@@ -211,15 +212,11 @@ class Viewer:
         for unit, tex in enumerate((left.color_attachments[0], right.color_attachments[0],
                                     left.color_attachments[1], right.color_attachments[1])):  # fmt: skip
             tex.use(location=unit)
-        prog = self.composite
-        for name, unit in (("u_left", 0), ("u_right", 1), ("u_left_normal", 2), ("u_right_normal", 3)):
-            if name in prog:
-                prog[name].value = unit
-        values = {"u_display": 2 if self.diff else (1 if self.split else 0), "u_split": self.split_at,
-                  "u_divider_px": 1.0 / size[0], "u_max_angle": DIFF_MAX_DEG, "u_background": BACKGROUND}  # fmt: skip
-        for name, value in values.items():
-            if name in prog:
-                prog[name].value = value
+        set_uniforms(self.composite, {
+            "u_left": 0, "u_right": 1, "u_left_normal": 2, "u_right_normal": 3,
+            "u_display": 2 if self.diff else (1 if self.split else 0), "u_split": self.split_at,
+            "u_divider_px": 1.0 / size[0], "u_max_angle": DIFF_MAX_DEG, "u_background": BACKGROUND,
+        })  # fmt: skip
         self.empty_vao.render(vertices=3)
         ctx.copy_framebuffer(ctx.screen, self.display)
         ctx.finish()

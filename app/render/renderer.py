@@ -16,7 +16,7 @@ from app.render import MODES
 from app.render.camera import Camera, gl_bytes
 from app.render.geometry import ShadingGeometry
 from app.render.lights import Rig
-from app.render.shaders import program
+from app.render.shaders import program, set_uniforms
 
 PIPELINES = ("phong", "plain")
 
@@ -137,13 +137,7 @@ class Renderer:
             if primitive not in scene.buffers:
                 continue
             prog = self.program(primitive, mode)
-            for name, value in uniforms.items():
-                if name not in prog:
-                    continue
-                if isinstance(value, bytes):
-                    prog[name].write(value)
-                else:
-                    prog[name].value = value
+            set_uniforms(prog, uniforms)
             vao = scene.vertex_array(primitive, prog)
             vao.render(moderngl.LINES_ADJACENCY if primitive == "quad" else moderngl.TRIANGLES)
 

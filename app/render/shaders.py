@@ -96,3 +96,15 @@ def _locate(log: str, stages: dict, tables: dict) -> str:
             return f"{where}:{number}: {message} ({current.replace('_', ' ')})"
     first = next((ln for ln in log.splitlines() if ln.strip()), "unknown error")
     return f"{', '.join(stages.values())}: {first}"
+
+
+def set_uniforms(prog, values: dict) -> None:
+    """Set the uniforms a program has (the compiler drops unused ones); bytes are written
+    raw (matrices, column-major), anything else assigned as a value."""
+    for name, value in values.items():
+        if name not in prog:
+            continue
+        if isinstance(value, bytes):
+            prog[name].write(value)
+        else:
+            prog[name].value = value
