@@ -64,7 +64,9 @@ def shading_geometry(
     quad_faces = np.flatnonzero(sizes == 4)
     quads = perm[mesh.face_offsets[quad_faces][:, None] + np.arange(4)]
     plain = np.concatenate([p[tri], corner_normal[tri]], axis=2).reshape(-1, 6).astype(np.float32)
-    centre, radius = bounding_sphere(mesh.vertices[np.unique(mesh.corner_vertices)])
+    used = np.zeros(mesh.n_vertices, dtype=bool)  # vertices no face uses do not count
+    used[mesh.corner_vertices] = True
+    centre, radius = bounding_sphere(mesh.vertices[used])
     return ShadingGeometry(
         triangles=_primitive_vertices(p, corner_normal, as_triangles),
         quads=_primitive_vertices(p, corner_normal, quads),
