@@ -1,7 +1,7 @@
 #version 330 core
 // Per-fragment shading for one MODE (flat, gouraud, linear, quadratic); QUAD is defined
 // for the quad program. Outputs the colour and the world-space normal and position AOVs.
-// Normals and b vectors arrive in world space (see phong.vert).
+// Normals and b vectors arrive in world space (see phong.vert and the geometry shaders).
 #include "modes.glsl"
 #include "interpolation.glsl"
 #include "lighting.glsl"
@@ -25,9 +25,8 @@ in vec3 f_color;
 flat in vec3 f_b[4];
 #elif MODE == MODE_QUADRATIC
 in vec2 f_lambda;
-flat in vec3 f_b01;
-flat in vec3 f_b12;
-flat in vec3 f_b20;
+in vec3 f_v1;    // l0 b01 + l2 b12 (phong_tri.geom)
+in vec3 f_v2;    // l0 b20
 #endif
 uniform vec3 u_eye;
 layout(location = 0) out vec4 out_beauty;
@@ -56,8 +55,7 @@ void main() {
 #else
     vec3 field = f_normal;  // sum l_i n_i, from the rasterizer
   #if MODE == MODE_QUADRATIC
-    vec3 l = vec3(1.0 - f_lambda.x - f_lambda.y, f_lambda);
-    field -= (l.x * l.y) * f_b01 + (l.y * l.z) * f_b12 + (l.z * l.x) * f_b20;
+    field -= f_lambda.x * f_v1 + f_lambda.y * f_v2;  // - sum_{i<j} l_i l_j b_ij
   #endif
     vec3 n = normalize(field);
 #endif

@@ -4,12 +4,14 @@
 // shader inverts the bilinear map: the quad is shaded as a quad, not as two triangles.
 // (Bilinear parameters are invariant under affine maps, so world space serves.)
 #include "modes.glsl"
+#include "interpolation.glsl"
 #include "lighting.glsl"
 layout(lines_adjacency) in;
 layout(triangle_strip, max_vertices = 4) out;
 in vec3 g_world[];
-in vec3 g_normal[];
-in vec3 g_b[];
+in vec3 g_normal[];            // object space
+in vec3 g_edge[];              // object space, corner k -> k + 1
+uniform mat3 u_normal_matrix;
 uniform vec3 u_eye;
 out vec3 f_world;
 #if MODE == MODE_FLAT
@@ -28,8 +30,16 @@ flat out vec3 f_b[4];          // b01, b32, b03, b12
 #endif
 void main() {
     vec3 p[4] = vec3[4](g_world[0], g_world[1], g_world[2], g_world[3]);
+    vec3 nw[4];
+    for (int k = 0; k < 4; ++k) nw[k] = u_normal_matrix * g_normal[k];
+#if MODE == MODE_QUADRATIC
+    // b01, b32, b03, b12: each edge's b is the same both ways
+    vec3 b[4] = vec3[4](edge_b(g_normal[0], g_normal[1], g_edge[0]), edge_b(g_normal[2], g_normal[3], g_edge[2]),
+                        edge_b(g_normal[3], g_normal[0], g_edge[3]), edge_b(g_normal[1], g_normal[2], g_edge[1]));
+    for (int k = 0; k < 4; ++k) b[k] = u_normal_matrix * b[k];
+#endif
     vec3 g = cross(p[2] - p[0], p[3] - p[1]);
-    bool agree = dot(g, g_normal[0] + g_normal[1] + g_normal[2] + g_normal[3]) >= 0.0;
+    bool agree = dot(g, nw[0] + nw[1] + nw[2] + nw[3]) >= 0.0;
     // strip 0 1 3 2 covers the quad; reversed (0 3 1 2) when the winding disagrees
     int strip[4] = agree ? int[4](0, 1, 3, 2) : int[4](0, 3, 1, 2);
     vec3 nrm = normalize(g);
@@ -43,9 +53,9 @@ void main() {
 #elif MODE == MODE_GOURAUD
     float side = dot(agree ? g : -g, u_eye - p[0]) >= 0.0 ? 1.0 : -1.0;
     vec3 v[4];
-    for (int k = 0; k < 4; ++k) v[k] = shade(side * normalize(g_normal[k]), normalize(u_eye - p[k]));
+    for (int k = 0; k < 4; ++k) v[k] = shade(side * normalize(nw[k]), normalize(u_eye - p[k]));
 #else
-    vec3 v[4] = vec3[4](g_normal[0], g_normal[1], g_normal[2], g_normal[3]);
+    vec3 v[4] = nw;
 #endif
     for (int s = 0; s < 4; ++s) {
         int i = strip[s];
@@ -59,13 +69,9 @@ void main() {
         for (int k = 0; k < 4; ++k) f_v[k] = v[k];
 #endif
 #if MODE == MODE_QUADRATIC
-        // each corner's b is for its edge to the next corner; b is the same both ways
-        f_b[0] = g_b[0];   // 0 -> 1
-        f_b[1] = g_b[2];   // 2 -> 3, i.e. 3 -> 2
-        f_b[2] = g_b[3];   // 3 -> 0, i.e. 0 -> 3
-        f_b[3] = g_b[1];   // 1 -> 2
+        for (int k = 0; k < 4; ++k) f_b[k] = b[k];
 #elif MODE == MODE_GOURAUD
-        for (int k = 0; k < 4; ++k) f_n[k] = g_normal[k];
+        for (int k = 0; k < 4; ++k) f_n[k] = nw[k];
 #endif
         gl_Position = gl_in[i].gl_Position;
         EmitVertex();

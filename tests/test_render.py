@@ -7,7 +7,7 @@ import sys
 import numpy as np
 import pytest
 from conftest import REAL_MESHES, ROOT
-from render_helpers import render, unit
+from render_helpers import angle_deg, render, unit
 
 from app.errors import PhongError
 from app.mesh import PolygonMesh
@@ -65,6 +65,66 @@ def test_polygons_with_many_corners_are_drawn(renderer):
     frame = render(renderer, mesh, np.tile([0.0, 0.0, 1.0], (7, 1)), "quadratic")
     area = (frame.coverage > 0.5).mean()
     assert 0.3 < area < 0.9
+
+
+def bumpy_sphere_with_a_crease():
+    """An icosphere with non-radial normals (so b != 0), split along a crease (one fan
+    per side of the equator), and its last face's winding reversed in the input."""
+    import trimesh
+
+    s = trimesh.creation.icosphere(subdivisions=2)
+    faces = np.array(s.faces)
+    faces[-1] = faces[-1][::-1]
+    mesh = PolygonMesh.from_faces(np.array(s.vertices), faces)
+    p = mesh.vertices[mesh.corner_vertices]
+    n = unit(p + 0.3 * np.sin(5 * p[:, [1, 2, 0]]))
+    face = np.repeat(np.arange(mesh.n_faces), 3)
+    north = p.reshape(-1, 3, 3).mean(axis=1)[:, 1] > 0
+    n[north[face]] = unit(n[north[face]] + [0.0, 0.4, 0.0])  # a crease along the equator
+    return mesh, n
+
+
+@pytest.mark.parametrize("mode", ["flat", "gouraud", "linear", "quadratic"])
+def test_triangle_pairs_draw_the_same_image_as_single_triangles(renderer, mode):
+    mesh, n = bumpy_sphere_with_a_crease()
+    paired = render(renderer, mesh, n, mode, view=(30, 20))
+    single = render(renderer, mesh, n, mode, view=(30, 20), pairs=False)
+    np.testing.assert_array_equal(paired.coverage, single.coverage)
+    m = paired.coverage == 1
+    assert m.sum() > 10000
+    assert np.abs(paired.beauty[m] - single.beauty[m]).max() < 2e-3
+    assert angle_deg(paired.normal[m], single.normal[m]).max() < 0.01
+
+
+@pytest.mark.parametrize("mode", ["flat", "gouraud", "linear", "quadratic"])
+def test_the_input_winding_of_a_face_does_not_change_its_image(renderer, mode):
+    """With normals given, a face written in either winding is drawn alike: the host winds
+    each triangle to agree with its normals, so the lit side is the normals' side."""
+    mesh, n = bumpy_sphere_with_a_crease()
+    faces = mesh.corner_vertices.reshape(-1, 3).copy()
+    faces[-1] = faces[-1][::-1]
+    n_back = n.copy()
+    n_back[-3:] = n[-3:][::-1]  # the same corner normals, at the reversed corners
+    unreversed = PolygonMesh.from_faces(mesh.vertices, faces)
+    for pipeline in ("phong", "plain") if mode == "linear" else ("phong",):
+        a = render(renderer, mesh, n, mode, view=(30, 20), pipeline=pipeline)
+        b = render(renderer, unreversed, n_back, mode, view=(30, 20), pipeline=pipeline)
+        m = a.coverage == 1
+        assert np.abs(a.beauty[m] - b.beauty[m]).max() < 2e-3
+
+
+def test_plain_pipeline_draws_what_the_linear_mode_draws(renderer):
+    """The render benchmark's baseline (no geometry shader) is the same shading: the same
+    pixels, the same normals, both sides lit, and a face whose normals oppose its winding
+    handled like the others."""
+    mesh, n = bumpy_sphere_with_a_crease()
+    for view in ((30, 20), (200, -40)):
+        plain = render(renderer, mesh, n, "linear", view=view, pipeline="plain")
+        linear = render(renderer, mesh, n, "linear", view=view)
+        np.testing.assert_array_equal(plain.coverage, linear.coverage)
+        m = plain.coverage == 1
+        assert np.abs(plain.beauty[m] - linear.beauty[m]).max() < 2e-3
+        assert angle_deg(plain.normal[m], linear.normal[m]).max() < 0.01
 
 
 def test_unknown_mode_is_an_error(renderer):

@@ -11,6 +11,7 @@ from render_helpers import angle_deg, render, unit
 from app.interpolation import barycentric, edge_normal, inverse_bilinear, quad_normal, triangle_normal
 from app.mesh import PolygonMesh
 from app.models import zigzag
+from app.render.geometry import shading_geometry
 
 TOL_DEG = 0.25
 
@@ -35,6 +36,29 @@ def test_triangle_matches_closed_form(renderer, mode):
     assert angle_deg(got, want).max() < TOL_DEG
     other = triangle_normal(barycentric(pos, TRI_P), TRI_N, TRI_P, "linear" if mode == "quadratic" else "quadratic")
     assert angle_deg(got, other).max() > 2.0  # the two modes really differ here
+
+
+PAIR_P = np.array([[0.0, 0.0, 0.0], [1.0, 0.1, 0.0], [0.2, 0.9, 0.0], [1.1, 1.0, 0.0]])
+PAIR_N = unit([[0.3, -0.2, 1.0], [-0.5, 0.4, 0.8], [0.1, 0.6, 0.7], [0.6, 0.5, 0.6]])
+
+
+@pytest.mark.parametrize("mode", ["linear", "quadratic"])
+def test_triangle_pair_matches_closed_form_on_each_triangle(renderer, mode):
+    """Two triangles sharing the edge 1 2 are drawn as one strip (app.render.pairs); each
+    still shows its own field, with its own three edge quadratics."""
+    mesh = PolygonMesh.from_faces(PAIR_P, [[0, 1, 2], [2, 1, 3]])
+    frame = render(renderer, mesh, PAIR_N[mesh.corner_vertices], mode)
+    assert len(shading_geometry(mesh, PAIR_N[mesh.corner_vertices]).pairs) == 4  # one pair, no single
+    pos, got = covered(frame)
+    lam_a = barycentric(pos, PAIR_P[[0, 1, 2]])
+    in_a = lam_a.min(axis=1) >= -1e-6
+    want = np.where(
+        in_a[:, None],
+        triangle_normal(lam_a, PAIR_N[[0, 1, 2]], PAIR_P[[0, 1, 2]], mode),
+        triangle_normal(barycentric(pos, PAIR_P[[2, 1, 3]]), PAIR_N[[2, 1, 3]], PAIR_P[[2, 1, 3]], mode),
+    )
+    assert in_a.sum() > 1000 and (~in_a).sum() > 1000
+    assert angle_deg(got, want).max() < TOL_DEG
 
 
 @pytest.mark.parametrize("mode", ["linear", "quadratic"])

@@ -1,12 +1,14 @@
 """Mesh + corner normals -> the arrays the GPU draws.
 
 Every corner becomes its own vertex (normals differ per fan anyway) carrying its
-object-space position, its normal, its *edge vector* (to the next corner of its primitive)
-and the next corner's normal: what the vertex shader needs for the b of that edge's
-quadratic, which the geometry shader hands to the fragments.
+object-space position, its normal and its *edge vector*: to the next corner of its
+primitive. With the primitive's normals that is what the geometry shader needs for the b
+of each edge's quadratic.
 
-Triangles are drawn as triangles, quads as ``lines_adjacency`` primitives (four corners)
-so they are shaded as quads; polygons with more corners are fanned into triangles.
+Quads are drawn as ``lines_adjacency`` primitives (four corners) so they are shaded as
+quads. Triangles (and polygons with more corners, fanned) are drawn in pairs where two
+share an edge inside a fan (``app/render/pairs.py``: ``lines_adjacency`` A B C D, edge
+vectors A->B, B->C, C->A, D->B), the rest one by one.
 """
 
 from __future__ import annotations
@@ -18,39 +20,63 @@ import numpy as np
 from app.mesh import PolygonMesh
 from app.meshio import fan_triangles
 from app.normals import oriented_faces
+from app.render.pairs import pair_triangles
+
+PAIR_NEXT = np.array([1, 2, 0, 1])  # the corner each pair corner's edge vector points to
 
 
 @dataclass
 class ShadingGeometry:
     """Attributes
     ----------
-    triangles : (3 T, 12) float32, per corner: position, normal, edge vector, next normal
-    quads : (4 Q, 12) float32, the same for quads
-    plain : (3 P, 6) float32, every face fanned into triangles: position, normal (for the
-        baseline pipeline without a geometry shader)
+    triangles : (3 T, 9) float32, per corner: position, normal, edge vector; each triangle
+        wound to agree with its corner normals
+    pairs : (4 P, 9) float32, the same for triangle pairs A B C D (triangles A B C and
+        C B D)
+    quads : (4 Q, 9) float32, the same for quads
+    plain : (3 N, 6) float32, every face fanned into triangles, wound alike: position,
+        normal (for the baseline pipeline without a geometry shader)
     centre : (3,), radius : float, the bounding sphere
     """
 
     triangles: np.ndarray
+    pairs: np.ndarray
     quads: np.ndarray
     plain: np.ndarray
     centre: np.ndarray
     radius: float
 
 
-def _primitive_vertices(p: np.ndarray, n: np.ndarray, corners: np.ndarray) -> np.ndarray:
-    """corners (M, k) corner ids of M primitives -> (M k, 12) position, normal, edge,
-    next normal."""
+def _primitive_vertices(p: np.ndarray, n: np.ndarray, corners: np.ndarray, next_corner=None) -> np.ndarray:
+    """corners (M, k) corner ids of M primitives -> (M k, 9) position, normal, edge vector
+    to corner ``next_corner[i]`` of the primitive (default: the next one, cyclically)."""
+    k = corners.shape[1]
+    nxt = np.roll(np.arange(k), -1) if next_corner is None else next_corner
     pos = p[corners]  # (M, k, 3)
-    normal = n[corners]
-    edge = np.roll(pos, -1, axis=1) - pos
-    return np.concatenate([pos, normal, edge, np.roll(normal, -1, axis=1)], axis=2).reshape(-1, 12).astype(np.float32)
+    edge = pos[:, nxt] - pos
+    return np.concatenate([pos, n[corners], edge], axis=2).reshape(-1, 9).astype(np.float32)
+
+
+def _agreeing(tri: np.ndarray, p: np.ndarray, n: np.ndarray) -> np.ndarray:
+    """tri (T, 3) corner ids -> the same triangles, each wound so that its geometric normal
+    agrees with the sum of its corner normals (corners 1 and 2 swapped where it does not).
+
+    With the engine's normals the oriented winding almost always agrees already; normals
+    from a file may point either way. Agreeing windings let ``gl_FrontFacing`` tell
+    the fragment shader which side of the surface it sees, with no test per primitive."""
+    q = p[tri]  # (T, 3, 3)
+    g = np.cross(q[:, 1] - q[:, 0], q[:, 2] - q[:, 0])
+    disagree = np.einsum("ij,ij->i", g, n[tri].sum(axis=1)) < 0
+    out = tri.copy()
+    out[disagree, 1], out[disagree, 2] = tri[disagree, 2], tri[disagree, 1]
+    return out
 
 
 def shading_geometry(
-    mesh: PolygonMesh, corner_normal: np.ndarray, face_sign: np.ndarray | None = None
+    mesh: PolygonMesh, corner_normal: np.ndarray, face_sign: np.ndarray | None = None, pairs: bool = True
 ) -> ShadingGeometry:
-    """Build the draw arrays; faces are written in their oriented winding (``face_sign``)."""
+    """Build the draw arrays; faces are written in their oriented winding (``face_sign``).
+    ``pairs=False`` draws every triangle on its own (the same image, more vertices)."""
     from app.render.camera import bounding_sphere
 
     if face_sign is None:
@@ -58,7 +84,7 @@ def shading_geometry(
     perm = oriented_faces(mesh, face_sign)  # (C,) corners in written order
     p = mesh.vertices[mesh.corner_vertices]  # (C, 3) per corner
     sizes = mesh.face_sizes
-    tri = fan_triangles(mesh.face_offsets, perm)  # (T, 3) corner ids, every face fanned
+    tri = _agreeing(fan_triangles(mesh.face_offsets, perm), p, corner_normal)  # (T, 3), every face fanned
     tri_face = np.repeat(np.arange(mesh.n_faces), np.maximum(sizes - 2, 0))
     as_triangles = tri[sizes[tri_face] != 4]
     quad_faces = np.flatnonzero(sizes == 4)
@@ -67,8 +93,13 @@ def shading_geometry(
     used = np.zeros(mesh.n_vertices, dtype=bool)  # vertices no face uses do not count
     used[mesh.corner_vertices] = True
     centre, radius = bounding_sphere(mesh.vertices[used])
+    if pairs:
+        paired, as_triangles = pair_triangles(as_triangles, mesh.corner_vertices, corner_normal)
+    else:
+        paired = np.zeros((0, 4), dtype=as_triangles.dtype)
     return ShadingGeometry(
         triangles=_primitive_vertices(p, corner_normal, as_triangles),
+        pairs=_primitive_vertices(p, corner_normal, paired, PAIR_NEXT),
         quads=_primitive_vertices(p, corner_normal, quads),
         plain=plain,
         centre=centre,

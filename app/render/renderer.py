@@ -44,7 +44,12 @@ class Scene:
         ctx = renderer.ctx
         self.geometry = geometry
         self.buffers = {}  # primitive -> (vbo, vertex count)
-        for primitive, data in (("tri", geometry.triangles), ("quad", geometry.quads), ("plain", geometry.plain)):
+        for primitive, data in (
+            ("tri", geometry.triangles),
+            ("pair", geometry.pairs),
+            ("quad", geometry.quads),
+            ("plain", geometry.plain),
+        ):
             if len(data):
                 self.buffers[primitive] = ctx.buffer(data.tobytes())
         self._vaos = {}
@@ -54,7 +59,7 @@ class Scene:
         if key not in self._vaos:
             names = ["in_position", "in_normal"]
             if primitive != "plain":
-                names += ["in_edge", "in_next_normal"]
+                names += ["in_edge"]
             # attributes a program does not use (flat shading needs no edges) are skipped
             layout = " ".join("3f" if n in prog else "3x4" for n in names)
             content = [(self.buffers[primitive], layout, *[n for n in names if n in prog])]
@@ -85,7 +90,7 @@ class Renderer:
         self._targets = {}
 
     def program(self, primitive: str, mode: str):
-        """The program drawing ``primitive`` ("tri", "quad" or "plain") in ``mode``."""
+        """The program drawing ``primitive`` ("tri", "pair", "quad" or "plain") in ``mode``."""
         key = (primitive, mode if primitive != "plain" else "linear")
         if key not in self._programs:
             if primitive == "plain":
@@ -105,9 +110,9 @@ class Renderer:
     def draw(self, scene: Scene, camera: Camera, mode: str, rig: Rig, pipeline: str = "phong") -> None:
         """Draw into the bound framebuffer (depth test on, no culling: both sides are lit).
 
-        pipeline "phong" draws triangles and quads through the geometry shaders; "plain"
-        draws every face fanned into triangles with the cheapest per-fragment linear Phong
-        (no geometry shader), the baseline of the render benchmark.
+        pipeline "phong" draws triangles, triangle pairs and quads through the geometry
+        shaders; "plain" draws every face fanned into triangles with the cheapest
+        per-fragment linear Phong (no geometry shader), the baseline of the render benchmark.
         """
         import moderngl
 
@@ -118,6 +123,7 @@ class Renderer:
         ctx = self.ctx
         ctx.enable(moderngl.DEPTH_TEST)
         ctx.disable(moderngl.CULL_FACE)
+        ctx.provoking_vertex = moderngl.LAST_VERTEX_CONVENTION  # flat mode: phong_tri/pair.geom
         lights = rig.world_directions(camera.basis())
         uniforms = {
             "u_mvp": gl_bytes(camera.view_projection),
@@ -132,14 +138,14 @@ class Renderer:
             "u_shininess": float(rig.shininess),
             "u_exposure": float(rig.exposure),
         }
-        kinds = ["plain"] if pipeline == "plain" else ["tri", "quad"]
+        kinds = ["plain"] if pipeline == "plain" else ["tri", "pair", "quad"]
         for primitive in kinds:
             if primitive not in scene.buffers:
                 continue
             prog = self.program(primitive, mode)
             set_uniforms(prog, uniforms)
             vao = scene.vertex_array(primitive, prog)
-            vao.render(moderngl.LINES_ADJACENCY if primitive == "quad" else moderngl.TRIANGLES)
+            vao.render(moderngl.LINES_ADJACENCY if primitive in ("pair", "quad") else moderngl.TRIANGLES)
 
     def target(self, size: tuple[int, int], samples: int, tag: str = ""):
         """(framebuffer to draw in, single-sample framebuffer to read, resolve pairs),
