@@ -49,30 +49,31 @@ def _neighbours(tri: np.ndarray, vertex: np.ndarray, normal: np.ndarray) -> tupl
     this one, or -1; (T, 3) that edge's index in the other triangle.
 
     The edge must be used by exactly these two triangles, in opposite directions (their
-    windings agree across it), and both corners must carry the same normal in both."""
+    windings agree across it), and both corners must carry the same normal in both.
+    One sort of the edges by their two vertices finds them."""
     t_count = len(tri)
     u = vertex[tri].astype(np.int64)  # (T, 3)
     v = np.roll(u, -1, axis=1)
-    n_vertices = int(vertex.max()) + 1
-    forward = (u * n_vertices + v).ravel()
-    reverse = (v * n_vertices + u).ravel()
-    order = np.argsort(forward, kind="stable")
-    keys = forward[order]
-    lo = np.searchsorted(keys, reverse, "left")
-    hi = np.searchsorted(keys, reverse, "right")
-    once = np.searchsorted(keys, forward, "right") - np.searchsorted(keys, forward, "left") == 1
-    ok = (hi - lo == 1) & once & (u != v).ravel()
-    edge = np.flatnonzero(ok)
-    across = order[lo[edge]]  # the reversed edge, as triangle * 3 + edge index
-    t, o = edge // 3, across // 3
-    # corner k -> k+1 of t meets corner m+1 -> m of o: both ends must carry one normal
-    ck, ck1 = tri[t, edge % 3], tri[t, (edge % 3 + 1) % 3]
-    om, om1 = tri[o, across % 3], tri[o, (across % 3 + 1) % 3]
-    same = (t != o) & (normal[ck] == normal[om1]).all(axis=1) & (normal[ck1] == normal[om]).all(axis=1)
+    u, v = u.ravel(), v.ravel()  # edge e = 3 t + k
+    key = np.minimum(u, v) * (int(vertex.max()) + 1) + np.maximum(u, v)
+    order = np.argsort(key, kind="stable")
+    k = key[order]
+    n = len(k)
+    start = np.ones(n + 2, dtype=bool)  # where a run of equal keys starts (two sentinels)
+    start[1:n] = k[1:] != k[:-1]
+    first = np.flatnonzero(start[:n] & ~start[1 : n + 1] & start[2 : n + 2])  # runs of exactly two
+    e1, e2 = order[first], order[first + 1]
+    t1, t2 = e1 // 3, e2 // 3
+    # e1 = corner k -> k+1 of t1 must meet e2 = corner m -> m+1 of t2 reversed, one normal at each end
+    corner, next_corner = tri.ravel(), np.roll(tri, -1, axis=1).ravel()  # each edge's two corners
+    c1, c1n, c2, c2n = corner[e1], next_corner[e1], corner[e2], next_corner[e2]
+    ok = (u[e1] == v[e2]) & (u[e1] != v[e1]) & (t1 != t2)
+    ok &= (normal[c1] == normal[c2n]).all(axis=1) & (normal[c1n] == normal[c2]).all(axis=1)
+    e1, e2 = e1[ok], e2[ok]
     partner = np.full(t_count * 3, -1, dtype=np.int64)
     partner_edge = np.zeros(t_count * 3, dtype=np.int64)
-    partner[edge[same]] = o[same]
-    partner_edge[edge[same]] = across[same] % 3
+    partner[e1], partner[e2] = e2 // 3, e1 // 3
+    partner_edge[e1], partner_edge[e2] = e2 % 3, e1 % 3
     return partner.reshape(t_count, 3), partner_edge.reshape(t_count, 3)
 
 
