@@ -210,3 +210,18 @@ def test_no_gl_context_says_what_to_install(monkeypatch):
         context.create_headless_context()
     message = str(info.value)
     assert "eglGetDisplay failed" in message and "libegl-mesa0" in message and "libgl1-mesa-dri" in message
+
+
+def test_bench_render_reports_each_mode_and_paired_ratios():
+    """A tiny run of the benchmark: every mode timed, ratios from rounds, the sphere drawn
+    as pairs. (The timings themselves are the benchmark's business, not a test's.)"""
+    import json
+
+    p = run("bench", "render", "--size", "64x48", "--rounds", "4", "--subdivisions", "2", "--json")
+    assert p.returncode == 0, p.stderr
+    r = json.loads(p.stdout)
+    assert set(r["modes"]) == {"plain_linear", "linear", "quadratic"} and r["size"] == "64x48"
+    assert r["faces"] == 320 and 2 * r["primitives"]["pairs"] + r["primitives"]["triangles"] == 320
+    lo, hi = r["ratio_quadratic_to_plain_linear_iqr"]
+    assert 0 < lo <= r["ratio_quadratic_to_plain_linear"] <= hi
+    assert r["rounds"] == 4 and 0.2 < r["coverage"] < 0.8

@@ -3,11 +3,18 @@
 One scene (an icosphere of 20,480 faces filling the frame, the default three lights),
 drawn with the cheapest per-fragment Phong pipeline (no geometry shader, normals
 interpolated by the rasterizer), with ``linear`` and with ``quadratic``, interleaved
-round by round; the median milliseconds per frame of each and the ratio.
+round by round; the median milliseconds per frame of each and the ratios.
+
+A ratio is the median over rounds of the ratio within each round (a round draws one frame
+of each mode, back to back): on a shared machine the speed drifts by more than the
+difference measured, and a drift between rounds cancels in a round's ratio but not in a
+ratio of medians (which is printed too). The spread is the interquartile range of the
+rounds' ratios.
 """
 
 from __future__ import annotations
 
+import gc
 import json
 import statistics
 import time
@@ -71,19 +78,30 @@ def run(args) -> int:
     # is a shared machine) fall on every mode alike.
     samples = {name: [] for name in modes}
     names = list(modes)
-    for r in range(args.rounds):
-        for name in names[r % 3 :] + names[: r % 3]:
-            samples[name].append(frame_ms(*modes[name]))
+    gc.collect()
+    gc.disable()  # no collector pauses inside a frame
+    try:
+        for r in range(args.rounds):
+            for name in names[r % 3 :] + names[: r % 3]:
+                samples[name].append(frame_ms(*modes[name]))
+    finally:
+        gc.enable()
     medians = {name: statistics.median(v) for name, v in samples.items()}
     coverage = float(np.mean(renderer.render(scene, camera, "linear", size, rig).coverage))
+    q_plain = paired_ratio(samples["quadratic"], samples["plain_linear"])
+    q_linear = paired_ratio(samples["quadratic"], samples["linear"])
     result = {
         "renderer": renderer_name(ctx),
         "size": f"{size[0]}x{size[1]}",
         "faces": mesh.n_faces,
+        "primitives": {"pairs": len(g.pairs) // 4, "triangles": len(g.triangles) // 3, "quads": len(g.quads) // 4},
         "coverage": coverage,
+        "rounds": args.rounds,
         "modes": {k: round(v, 3) for k, v in medians.items()},
-        "ratio_quadratic_to_plain_linear": medians["quadratic"] / medians["plain_linear"],
-        "ratio_quadratic_to_linear": medians["quadratic"] / medians["linear"],
+        "ratio_quadratic_to_plain_linear": q_plain[0],
+        "ratio_quadratic_to_plain_linear_iqr": q_plain[1],
+        "ratio_quadratic_to_linear": q_linear[0],
+        "ratio_of_medians_quadratic_to_plain_linear": medians["quadratic"] / medians["plain_linear"],
     }
     if args.json:
         print(json.dumps(result, indent=2))
@@ -93,6 +111,17 @@ def run(args) -> int:
         )
         for k, v in medians.items():
             print(f"  {k:>13}: {v:8.2f} ms/frame")
-        print(f"  quadratic / plain linear: {result['ratio_quadratic_to_plain_linear']:.3f}")
+        lo, hi = result["ratio_quadratic_to_plain_linear_iqr"]
+        print(
+            f"  quadratic / plain linear: {result['ratio_quadratic_to_plain_linear']:.3f} "
+            f"(rounds' interquartile range {lo:.3f}-{hi:.3f}; ratio of medians "
+            f"{result['ratio_of_medians_quadratic_to_plain_linear']:.3f})"
+        )
         print(f"  quadratic / linear (same pipeline): {result['ratio_quadratic_to_linear']:.3f}")
     return 0
+
+
+def paired_ratio(a: list[float], b: list[float]) -> tuple[float, list[float]]:
+    """(median of a[i] / b[i], [first, third quartile]) over rounds i."""
+    r = np.asarray(a) / np.asarray(b)
+    return float(np.median(r)), [float(np.percentile(r, 25)), float(np.percentile(r, 75))]
