@@ -50,11 +50,14 @@ class ShadingGeometry:
 def _primitive_vertices(p: np.ndarray, n: np.ndarray, corners: np.ndarray, next_corner=None) -> np.ndarray:
     """corners (M, k) corner ids of M primitives -> (M k, 9) position, normal, edge vector
     to corner ``next_corner[i]`` of the primitive (default: the next one, cyclically)."""
-    k = corners.shape[1]
+    m, k = corners.shape
     nxt = np.roll(np.arange(k), -1) if next_corner is None else next_corner
     pos = p[corners]  # (M, k, 3)
-    edge = pos[:, nxt] - pos
-    return np.concatenate([pos, n[corners], edge], axis=2).reshape(-1, 9).astype(np.float32)
+    out = np.empty((m, k, 9), dtype=np.float32)
+    out[..., :3] = pos
+    out[..., 3:6] = n[corners]
+    np.subtract(pos[:, nxt], pos, out=out[..., 6:], casting="same_kind")
+    return out.reshape(-1, 9)
 
 
 def _agreeing(tri: np.ndarray, p: np.ndarray, n: np.ndarray) -> np.ndarray:
@@ -89,7 +92,10 @@ def shading_geometry(
     as_triangles = tri[sizes[tri_face] != 4]
     quad_faces = np.flatnonzero(sizes == 4)
     quads = perm[mesh.face_offsets[quad_faces][:, None] + np.arange(4)]
-    plain = np.concatenate([p[tri], corner_normal[tri]], axis=2).reshape(-1, 6).astype(np.float32)
+    plain = np.empty((len(tri), 3, 6), dtype=np.float32)
+    plain[..., :3] = p[tri]
+    plain[..., 3:] = corner_normal[tri]
+    plain = plain.reshape(-1, 6)
     used = np.zeros(mesh.n_vertices, dtype=bool)  # vertices no face uses do not count
     used[mesh.corner_vertices] = True
     centre, radius = bounding_sphere(mesh.vertices[used])

@@ -54,27 +54,40 @@ def _neighbours(tri: np.ndarray, vertex: np.ndarray, normal: np.ndarray) -> tupl
     t_count = len(tri)
     u = vertex[tri].astype(np.int64)  # (T, 3)
     v = np.roll(u, -1, axis=1)
-    u, v = u.ravel(), v.ravel()  # edge e = 3 t + k
+    u, v = u.ravel(), v.ravel()  # edge e = 3 t + k: corner k -> k+1 of triangle t
     key = np.minimum(u, v) * (int(vertex.max()) + 1) + np.maximum(u, v)
-    order = np.argsort(key, kind="stable")
+    order = np.argsort(key)  # the order within a run does not matter: directions are checked
     k = key[order]
     n = len(k)
     start = np.ones(n + 2, dtype=bool)  # where a run of equal keys starts (two sentinels)
     start[1:n] = k[1:] != k[:-1]
     first = np.flatnonzero(start[:n] & ~start[1 : n + 1] & start[2 : n + 2])  # runs of exactly two
-    e1, e2 = order[first], order[first + 1]
-    t1, t2 = e1 // 3, e2 // 3
-    # e1 = corner k -> k+1 of t1 must meet e2 = corner m -> m+1 of t2 reversed, one normal at each end
-    corner, next_corner = tri.ravel(), np.roll(tri, -1, axis=1).ravel()  # each edge's two corners
-    c1, c1n, c2, c2n = corner[e1], next_corner[e1], corner[e2], next_corner[e2]
-    ok = (u[e1] == v[e2]) & (u[e1] != v[e1]) & (t1 != t2)
-    ok &= (normal[c1] == normal[c2n]).all(axis=1) & (normal[c1n] == normal[c2]).all(axis=1)
-    e1, e2 = e1[ok], e2[ok]
     partner = np.full(t_count * 3, -1, dtype=np.int64)
     partner_edge = np.zeros(t_count * 3, dtype=np.int64)
-    partner[e1], partner[e2] = e2 // 3, e1 // 3
-    partner_edge[e1], partner_edge[e2] = e2 % 3, e1 % 3
+    _link(tri, vertex, normal, order[first], order[first + 1], partner, partner_edge)
     return partner.reshape(t_count, 3), partner_edge.reshape(t_count, 3)
+
+
+@njit(cache=True, nogil=True)
+def _link(tri, vertex, normal, e1, e2, partner, partner_edge):
+    """For each two edges e1[i], e2[i] that alone use one pair of vertices: link their
+    triangles when the edges run in opposite directions and each end carries one normal."""
+    for i in range(len(e1)):
+        a, b = e1[i], e2[i]
+        ta, ka, tb, kb = a // 3, a % 3, b // 3, b % 3
+        if ta == tb:
+            continue
+        ca, ca1 = tri[ta, ka], tri[ta, (ka + 1) % 3]
+        cb, cb1 = tri[tb, kb], tri[tb, (kb + 1) % 3]
+        if vertex[ca] != vertex[cb1] or vertex[ca] == vertex[ca1]:
+            continue  # the same direction (windings disagree across it), or a degenerate edge
+        same = True
+        for d in range(3):
+            if normal[ca, d] != normal[cb1, d] or normal[ca1, d] != normal[cb, d]:
+                same = False
+        if same:
+            partner[a], partner[b] = tb, ta
+            partner_edge[a], partner_edge[b] = kb, ka
 
 
 @njit(cache=True, nogil=True)
