@@ -43,15 +43,21 @@ class EdgeTable:
 
 
 def edge_table(mesh: PolygonMesh) -> EdgeTable:
-    """Group the corner-edges by their unordered vertex pair, in O(C).
+    """Group the corner-edges of a mesh by their unordered vertex pair, in O(C)."""
+    a = mesh.corner_vertices
+    return corner_edge_table(a, a[mesh.corner_next], mesh.n_vertices)
+
+
+def corner_edge_table(a: np.ndarray, b: np.ndarray, n_vertices: int) -> EdgeTable:
+    """Group corner-edges a[c] -> b[c] ((C,) int64 vertex ids below ``n_vertices``) by their
+    unordered vertex pair: a mesh's, or those of any list of polygons (the renderer's
+    triangle pairs use it on fanned triangles, corner-edge 3 t + k).
 
     A counting sort by the lower vertex, then a sort by the higher one inside each
     vertex's (small) bucket; the same as one argsort of lo * V + hi, which took 0.5 s for
     3.9 M corner-edges here, against 0.05 s for this compiled kernel.
     """
-    a = mesh.corner_vertices
-    b = a[mesh.corner_next]
-    corner_edge, order, use_start, edge_vertices = _edge_kernel(a, b, np.int64(mesh.n_vertices))
+    corner_edge, order, use_start, edge_vertices = _edge_kernel(a, b, np.int64(n_vertices))
     return EdgeTable(
         corner_edge=corner_edge,
         corner_forward=a < b,

@@ -17,6 +17,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from app.normals.edges import corner_edge_table, two_use_edges
+
 
 def pair_triangles(tri: np.ndarray, vertex: np.ndarray, normal: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Split triangles into pairs and singles.
@@ -50,28 +52,22 @@ def _neighbours(tri: np.ndarray, vertex: np.ndarray, normal: np.ndarray) -> tupl
 
     The edge must be used by exactly these two triangles, in opposite directions (their
     windings agree across it), and both corners must carry the same normal in both.
-    One sort of the edges by their two vertices finds them."""
+    The normals engine's edge table, over the triangles' corner-edges, finds them."""
     t_count = len(tri)
-    u = vertex[tri].astype(np.int64)  # (T, 3)
-    v = np.roll(u, -1, axis=1)
-    u, v = u.ravel(), v.ravel()  # edge e = 3 t + k: corner k -> k+1 of triangle t
-    key = np.minimum(u, v) * (int(vertex.max()) + 1) + np.maximum(u, v)
-    order = np.argsort(key)  # the order within a run does not matter: directions are checked
-    k = key[order]
-    n = len(k)
-    start = np.ones(n + 2, dtype=bool)  # where a run of equal keys starts (two sentinels)
-    start[1:n] = k[1:] != k[:-1]
-    first = np.flatnonzero(start[:n] & ~start[1 : n + 1] & start[2 : n + 2])  # runs of exactly two
+    u = vertex[tri].astype(np.int64).ravel()  # corner-edge e = 3 t + k: corner k -> k+1 of t
+    v = vertex[np.roll(tri, -1, axis=1)].astype(np.int64).ravel()
+    _, e1, e2 = two_use_edges(corner_edge_table(u, v, int(vertex.max()) + 1))
     partner = np.full(t_count * 3, -1, dtype=np.int64)
     partner_edge = np.zeros(t_count * 3, dtype=np.int64)
-    _link(tri, vertex, normal, order[first], order[first + 1], partner, partner_edge)
+    _link(tri, vertex, normal, e1, e2, partner, partner_edge)
     return partner.reshape(t_count, 3), partner_edge.reshape(t_count, 3)
 
 
 @njit(cache=True, nogil=True)
 def _link(tri, vertex, normal, e1, e2, partner, partner_edge):
-    """For each two edges e1[i], e2[i] that alone use one pair of vertices: link their
-    triangles when the edges run in opposite directions and each end carries one normal."""
+    """For each two corner-edges e1[i], e2[i] that alone use one pair of (distinct)
+    vertices: link their triangles when the edges run in opposite directions and each end
+    carries one normal."""
     for i in range(len(e1)):
         a, b = e1[i], e2[i]
         ta, ka, tb, kb = a // 3, a % 3, b // 3, b % 3
@@ -79,8 +75,8 @@ def _link(tri, vertex, normal, e1, e2, partner, partner_edge):
             continue
         ca, ca1 = tri[ta, ka], tri[ta, (ka + 1) % 3]
         cb, cb1 = tri[tb, kb], tri[tb, (kb + 1) % 3]
-        if vertex[ca] != vertex[cb1] or vertex[ca] == vertex[ca1]:
-            continue  # the same direction (windings disagree across it), or a degenerate edge
+        if vertex[ca] != vertex[cb1]:
+            continue  # the same direction: the windings disagree across it
         same = True
         for d in range(3):
             if normal[ca, d] != normal[cb1, d] or normal[ca1, d] != normal[cb, d]:
