@@ -18,41 +18,30 @@ layout(triangle_strip, max_vertices = 6) out;  // each triangle lit from its own
 #else
 layout(triangle_strip, max_vertices = 4) out;
 #endif
-in vec3 g_world[];
-in vec3 g_normal[];            // object space
-in vec3 g_edge[];              // object space
-uniform mat3 u_normal_matrix;
-uniform vec3 u_eye;
-out vec3 f_world;
-#if MODE == MODE_FLAT
-flat out vec3 f_face;
-#else
-out vec3 f_normal;             // world space, interpolated linearly by the rasterizer
-#endif
-#if MODE == MODE_GOURAUD
-out vec3 f_color;
-#endif
-#if MODE == MODE_QUADRATIC
-out vec2 f_lambda;             // barycentric coordinates of corners 1 and 2
-out vec3 f_v1;                 // l0 b01 + l2 b12
-out vec3 f_v2;                 // l0 b20
-#endif
+#include "triangle_io.glsl"
 vec3 n[4];
 
 void put(int i, vec2 lambda, vec3 v1, vec3 v2) {
     f_world = g_world[i];
-#if MODE == MODE_QUADRATIC
-    f_v1 = v1;
-    f_v2 = v2;
-#endif
 #if MODE != MODE_FLAT
     f_normal = n[i];
 #endif
 #if MODE == MODE_QUADRATIC
     f_lambda = lambda;
+    f_v1 = v1;
+    f_v2 = v2;
 #endif
     gl_Position = gl_in[i].gl_Position;
 }
+
+#if MODE == MODE_GOURAUD
+// corner i lit from the given side of its triangle, emitted
+void lit(int i, float side) {
+    put(i, vec2(0.0), vec3(0.0), vec3(0.0));
+    f_color = shade(side * normalize(n[i]), normalize(u_eye - g_world[i]));
+    EmitVertex();
+}
+#endif
 
 void main() {
     for (int i = 0; i < 4; ++i) n[i] = u_normal_matrix * g_normal[i];
@@ -69,13 +58,13 @@ void main() {
     vec3 g2 = cross(g_world[1] - g_world[2], g_world[3] - g_world[2]);
     float s1 = dot(g1, u_eye - g_world[0]) >= 0.0 ? 1.0 : -1.0;
     float s2 = dot(g2, u_eye - g_world[2]) >= 0.0 ? 1.0 : -1.0;
-    put(0, vec2(0.0), vec3(0.0), vec3(0.0)); f_color = shade(s1 * normalize(n[0]), normalize(u_eye - g_world[0])); EmitVertex();
-    put(1, vec2(0.0), vec3(0.0), vec3(0.0)); f_color = shade(s1 * normalize(n[1]), normalize(u_eye - g_world[1])); EmitVertex();
-    put(2, vec2(0.0), vec3(0.0), vec3(0.0)); f_color = shade(s1 * normalize(n[2]), normalize(u_eye - g_world[2])); EmitVertex();
+    lit(0, s1);
+    lit(1, s1);
+    lit(2, s1);
     EndPrimitive();
-    put(2, vec2(0.0), vec3(0.0), vec3(0.0)); f_color = shade(s2 * normalize(n[2]), normalize(u_eye - g_world[2])); EmitVertex();
-    put(1, vec2(0.0), vec3(0.0), vec3(0.0)); f_color = shade(s2 * normalize(n[1]), normalize(u_eye - g_world[1])); EmitVertex();
-    put(3, vec2(0.0), vec3(0.0), vec3(0.0)); f_color = shade(s2 * normalize(n[3]), normalize(u_eye - g_world[3])); EmitVertex();
+    lit(2, s2);
+    lit(1, s2);
+    lit(3, s2);
 #else
     vec3 zero = vec3(0.0);
 #if MODE == MODE_QUADRATIC

@@ -15,25 +15,7 @@
 #include "lighting.glsl"
 layout(triangles) in;
 layout(triangle_strip, max_vertices = 3) out;
-in vec3 g_world[];
-in vec3 g_normal[];            // object space
-in vec3 g_edge[];              // object space, corner i -> i + 1
-uniform mat3 u_normal_matrix;
-uniform vec3 u_eye;
-out vec3 f_world;
-#if MODE == MODE_FLAT
-flat out vec3 f_face;
-#else
-out vec3 f_normal;             // world space, interpolated linearly by the rasterizer
-#endif
-#if MODE == MODE_GOURAUD
-out vec3 f_color;
-#endif
-#if MODE == MODE_QUADRATIC
-out vec2 f_lambda;             // barycentric coordinates of corners 1 and 2
-out vec3 f_v1;                 // l0 b01 + l2 b12
-out vec3 f_v2;                 // l0 b20
-#endif
+#include "triangle_io.glsl"
 vec3 n[3];
 #if MODE == MODE_QUADRATIC
 vec3 b[3];
