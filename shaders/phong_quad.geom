@@ -1,6 +1,6 @@
 #version 330 core
-// Quads arrive as lines_adjacency (four corners in face order) and leave as a two-triangle
-// strip. Every fragment gets its position in the quad's plane, from which the fragment
+// Quads arrive as lines_adjacency (four corners in face order, wound by the host to agree
+// with their normals) and leave as a two-triangle strip. Every fragment gets its position in the quad's plane, from which the fragment
 // shader inverts the bilinear map: the quad is shaded as a quad, not as two triangles.
 // (Bilinear parameters are invariant under affine maps, so world space serves.)
 #include "modes.glsl"
@@ -38,10 +38,9 @@ void main() {
                         edge_b(g_normal[3], g_normal[0], g_edge[3]), edge_b(g_normal[1], g_normal[2], g_edge[1]));
     for (int k = 0; k < 4; ++k) b[k] = u_normal_matrix * b[k];
 #endif
+    // the host winds every quad to agree with its normals (app/render/geometry.py)
     vec3 g = cross(p[2] - p[0], p[3] - p[1]);
-    bool agree = dot(g, nw[0] + nw[1] + nw[2] + nw[3]) >= 0.0;
-    // strip 0 1 3 2 covers the quad; reversed (0 3 1 2) when the winding disagrees
-    int strip[4] = agree ? int[4](0, 1, 3, 2) : int[4](0, 3, 1, 2);
+    const int strip[4] = int[4](0, 1, 3, 2);  // covers the quad, in its winding
     vec3 nrm = normalize(g);
     vec3 ex = p[1] - p[0];
     ex = normalize(ex - dot(ex, nrm) * nrm);
@@ -49,9 +48,9 @@ void main() {
     vec2 q[4];
     for (int k = 0; k < 4; ++k) q[k] = vec2(dot(p[k] - p[0], ex), dot(p[k] - p[0], ey));
 #if MODE == MODE_FLAT
-    vec3 face = agree ? nrm : -nrm;
+    vec3 face = nrm;
 #elif MODE == MODE_GOURAUD
-    float side = dot(agree ? g : -g, u_eye - p[0]) >= 0.0 ? 1.0 : -1.0;
+    float side = dot(g, u_eye - p[0]) >= 0.0 ? 1.0 : -1.0;
     vec3 v[4];
     for (int k = 0; k < 4; ++k) v[k] = shade(side * normalize(nw[k]), normalize(u_eye - p[k]));
 #else

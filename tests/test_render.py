@@ -96,20 +96,36 @@ def test_triangle_pairs_draw_the_same_image_as_single_triangles(renderer, mode):
     assert angle_deg(paired.normal[m], single.normal[m]).max() < 0.01
 
 
+def bumpy_quad_sheet():
+    """A curved 6 x 6 sheet of quads with non-radial normals (so b != 0)."""
+    x, y = np.meshgrid(np.linspace(-1, 1, 7), np.linspace(-1, 1, 7))
+    v = np.stack([x.ravel(), y.ravel(), 0.3 * (x * x - y * y).ravel()], axis=1)
+    i = (np.arange(6)[:, None] * 7 + np.arange(6)[None, :]).ravel()
+    mesh = PolygonMesh.from_faces(v, np.stack([i, i + 1, i + 8, i + 7], axis=1))
+    p = mesh.vertices[mesh.corner_vertices]
+    return mesh, unit(np.array([0.0, 0.0, 1.0]) + 0.4 * np.sin(3 * p))
+
+
 @pytest.mark.parametrize("mode", ["flat", "gouraud", "linear", "quadratic"])
-def test_the_input_winding_of_a_face_does_not_change_its_image(renderer, mode):
+@pytest.mark.parametrize("surface", ["triangles", "quads"])
+def test_the_input_winding_of_a_face_does_not_change_its_image(renderer, mode, surface):
     """With normals given, a face written in either winding is drawn alike: the host winds
-    each triangle to agree with its normals, so the lit side is the normals' side."""
-    mesh, n = bumpy_sphere_with_a_crease()
-    faces = mesh.corner_vertices.reshape(-1, 3).copy()
+    each triangle and quad to agree with its normals, so the lit side is the normals' side."""
+    mesh, n = bumpy_sphere_with_a_crease() if surface == "triangles" else bumpy_quad_sheet()
+    k = mesh.face_sizes[0]
+    faces = mesh.corner_vertices.reshape(-1, k).copy()
     faces[-1] = faces[-1][::-1]
     n_back = n.copy()
-    n_back[-3:] = n[-3:][::-1]  # the same corner normals, at the reversed corners
-    unreversed = PolygonMesh.from_faces(mesh.vertices, faces)
-    for pipeline in ("phong", "plain") if mode == "linear" else ("phong",):
-        a = render(renderer, mesh, n, mode, view=(30, 20), pipeline=pipeline)
-        b = render(renderer, unreversed, n_back, mode, view=(30, 20), pipeline=pipeline)
+    n_back[-k:] = n[-k:][::-1]  # the same corner normals, at the reversed corners
+    reversed_last = PolygonMesh.from_faces(mesh.vertices, faces)
+    view = (30, 20) if surface == "triangles" else (20, 50)
+    # the plain pipeline fans a quad from its first corner, which the reversal moves
+    plain = mode == "linear" and surface == "triangles"
+    for pipeline in ("phong", "plain") if plain else ("phong",):
+        a = render(renderer, mesh, n, mode, view=view, pipeline=pipeline)
+        b = render(renderer, reversed_last, n_back, mode, view=view, pipeline=pipeline)
         m = a.coverage == 1
+        assert m.sum() > 10000
         assert np.abs(a.beauty[m] - b.beauty[m]).max() < 2e-3
 
 

@@ -33,7 +33,7 @@ class ShadingGeometry:
         wound to agree with its corner normals
     pairs : (4 P, 9) float32, the same for triangle pairs A B C D (triangles A B C and
         C B D)
-    quads : (4 Q, 9) float32, the same for quads
+    quads : (4 Q, 9) float32, the same for quads, wound alike
     plain : (3 N, 6) float32, every face fanned into triangles, wound alike: position,
         normal (for the baseline pipeline without a geometry shader)
     centre : (3,), radius : float, the bounding sphere
@@ -60,18 +60,20 @@ def _primitive_vertices(p: np.ndarray, n: np.ndarray, corners: np.ndarray, next_
     return out.reshape(-1, 9)
 
 
-def _agreeing(tri: np.ndarray, p: np.ndarray, n: np.ndarray) -> np.ndarray:
-    """tri (T, 3) corner ids -> the same triangles, each wound so that its geometric normal
-    agrees with the sum of its corner normals (corners 1 and 2 swapped where it does not).
+def _agreeing(corners: np.ndarray, p: np.ndarray, n: np.ndarray) -> np.ndarray:
+    """corners (M, k) corner ids of triangles or quads -> the same primitives, each wound so
+    that its geometric normal (Newell's vector) agrees with the sum of its corner normals
+    (corners 1..k-1 reversed where it does not).
 
     With the engine's normals the oriented winding almost always agrees already; normals
     from a file may point either way. Agreeing windings let ``gl_FrontFacing`` tell
     the fragment shader which side of the surface it sees, with no test per primitive."""
-    q = p[tri]  # (T, 3, 3)
-    g = np.cross(q[:, 1] - q[:, 0], q[:, 2] - q[:, 0])
-    disagree = np.einsum("ij,ij->i", g, n[tri].sum(axis=1)) < 0
-    out = tri.copy()
-    out[disagree, 1], out[disagree, 2] = tri[disagree, 2], tri[disagree, 1]
+    q = p[corners]  # (M, k, 3)
+    r = q[:, 1:] - q[:, :1]  # relative to corner 0, for precision far from the origin
+    g = np.cross(r[:, :-1], r[:, 1:]).sum(axis=1)  # for a quad: cross(q2 - q0, q3 - q1)
+    disagree = np.einsum("ij,ij->i", g, n[corners].sum(axis=1)) < 0
+    out = corners.copy()
+    out[disagree, 1:] = corners[disagree, :0:-1]
     return out
 
 
@@ -91,7 +93,7 @@ def shading_geometry(
     tri_face = np.repeat(np.arange(mesh.n_faces), np.maximum(sizes - 2, 0))
     as_triangles = tri[sizes[tri_face] != 4]
     quad_faces = np.flatnonzero(sizes == 4)
-    quads = perm[mesh.face_offsets[quad_faces][:, None] + np.arange(4)]
+    quads = _agreeing(perm[mesh.face_offsets[quad_faces][:, None] + np.arange(4)], p, corner_normal)
     plain = np.empty((len(tri), 3, 6), dtype=np.float32)
     plain[..., :3] = p[tri]
     plain[..., 3:] = corner_normal[tri]

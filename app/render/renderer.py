@@ -43,7 +43,7 @@ class Scene:
     def __init__(self, renderer: Renderer, geometry: ShadingGeometry):
         ctx = renderer.ctx
         self.geometry = geometry
-        self.buffers = {}  # primitive -> (vbo, vertex count)
+        self.buffers = {}  # primitive -> vbo
         for primitive, data in (
             ("tri", geometry.triangles),
             ("pair", geometry.pairs),
