@@ -157,11 +157,10 @@ class Viewer:
 
     def _overlays(self, mesh, normals, radius):
         """Line buffers: every face edge once (wireframe), a whisker per corner."""
-        a = mesh.corner_vertices
-        b = a[mesh.corner_next]
-        pairs = np.unique(np.sort(np.stack([a, b], axis=1), axis=1), axis=0)
-        wire = mesh.vertices[pairs].reshape(-1, 3).astype("f4")
-        p = mesh.vertices[a]
+        from app.normals.edges import edge_table
+
+        wire = mesh.vertices[edge_table(mesh).edge_vertices].reshape(-1, 3).astype("f4")
+        p = mesh.vertices[mesh.corner_vertices]
         whisk = np.stack([p, p + 0.06 * radius * normals], axis=1).reshape(-1, 3).astype("f4")
         return {"wire": self.ctx.buffer(wire.tobytes()), "whiskers": self.ctx.buffer(whisk.tobytes())}
 
