@@ -226,3 +226,41 @@ def test_weights():
         expected = (w[:, None] * r.face_normal).sum(0)
         expected /= np.linalg.norm(expected)
         np.testing.assert_allclose(r.corner_normal[mesh.face_offsets[:-1]], [expected] * 4, atol=1e-12)
+
+
+def folded_fin():
+    """A fan of three triangles around the origin: two in the plane z = 0 and a third
+    folded back over the second across the edge along -x (10 degrees between them), so
+    the uniform mean at the origin faces away from the folded face."""
+    a = np.radians(10.0)
+    verts = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [-1, 0, 0], [-0.5, np.cos(a), np.sin(a)]], dtype=float)
+    return PolygonMesh.from_faces(verts, [[0, 1, 2], [0, 2, 3], [0, 3, 4]])
+
+
+def test_the_paper_averages_the_fan_even_where_the_mean_faces_away():
+    """Section 3: a vertex normal is the average of its fan's face normals. A corner whose
+    mean faces away from its own face keeps the mean by default; ``sharp_corners="face"``
+    gives it its face normal instead. Both count the corner."""
+    mesh = folded_fin()
+    r = compute_normals(mesh, weights="uniform")
+    at_origin = corners_at(mesh, 0)
+    mean = r.face_normal.sum(0)
+    mean /= np.linalg.norm(mean)
+    assert mean @ r.face_normal[2] < 0  # the configuration is what it says
+    np.testing.assert_allclose(r.corner_normal[at_origin], [mean] * 3, atol=1e-12)
+    assert len({int(r.corner_output[c]) for c in at_origin}) == 1  # one fan, one vertex
+    assert r.stats["facing_away_corners"] == 1
+    assert r.stats["fallback_corners"] == 0
+    assert r.stats["sharp_corners"] == "average"
+
+    sharp = compute_normals(mesh, weights="uniform", sharp_corners="face")
+    np.testing.assert_allclose(sharp.corner_normal[at_origin[:2]], [mean] * 2, atol=1e-12)
+    np.testing.assert_allclose(sharp.corner_normal[at_origin[2]], sharp.face_normal[2], atol=1e-12)
+    assert sharp.stats["facing_away_corners"] == 1
+    assert sharp.stats["fallback_corners"] == 1
+    check_invariants(mesh, sharp)  # with the option every corner faces its own face
+
+
+def test_sharp_corners_is_validated():
+    with pytest.raises(ValueError, match="sharp"):
+        compute_normals(folded_fin(), sharp_corners="sharp")

@@ -12,9 +12,9 @@ from app.normals import compute_normals
 from app.normals.reference import reference_normals
 
 
-def assert_same(mesh, weights="angle", crease=None):
-    fast = compute_normals(mesh, weights=weights, crease_deg=crease)
-    slow = reference_normals(mesh, weights=weights, crease_deg=crease)
+def assert_same(mesh, weights="angle", crease=None, sharp_corners="average"):
+    fast = compute_normals(mesh, weights=weights, crease_deg=crease, sharp_corners=sharp_corners)
+    slow = reference_normals(mesh, weights=weights, crease_deg=crease, sharp_corners=sharp_corners)
     assert fast.face_class.tolist() == slow["face_class"]
     fn, _, classes, _ = fast.passes
     assert classes.orientable.tolist() == slow["orientable"]
@@ -30,6 +30,7 @@ def assert_same(mesh, weights="angle", crease=None):
     if classes.orientable.all():  # otherwise the split depends on the arbitrary face signs
         assert fast.n_output == slow["n_output"]
     assert np.isfinite(fast.corner_normal).all()
+    assert fast.stats["facing_away_corners"] == slow["facing_away"]
 
 
 @st.composite
@@ -54,9 +55,14 @@ def soups(draw):
 
 
 @settings(max_examples=300, deadline=None)
-@given(soups(), st.sampled_from(["uniform", "area", "angle"]), st.sampled_from([None, 30.0, 100.0]))
-def test_fast_engine_equals_literal_one_on_random_soups(mesh, weights, crease):
-    assert_same(mesh, weights, crease)
+@given(
+    soups(),
+    st.sampled_from(["uniform", "area", "angle"]),
+    st.sampled_from([None, 30.0, 100.0]),
+    st.sampled_from(["average", "face"]),
+)
+def test_fast_engine_equals_literal_one_on_random_soups(mesh, weights, crease, sharp_corners):
+    assert_same(mesh, weights, crease, sharp_corners)
 
 
 @st.composite

@@ -12,14 +12,19 @@ from app.normals import compute_normals
 FILES = sorted(p for p in REAL_MESHES.iterdir() if p.suffix.lower() in (".obj", ".off", ".stl", ".ply"))
 
 
+@pytest.mark.parametrize("weights", ["uniform", "area", "angle"])
 @pytest.mark.parametrize("path", FILES, ids=[p.name for p in FILES])
-def test_every_corner_normal_is_unit_and_faces_its_face(path):
+def test_every_corner_normal_is_unit_and_the_report_counts_those_facing_away(path, weights):
+    """The paper's average may face away from a corner's own face at a sharp fold; the
+    report counts exactly those corners, and ``sharp_corners="face"`` leaves none."""
     mesh = load_mesh(path)
-    r = compute_normals(mesh)
-    assert np.isfinite(r.corner_normal).all()
-    np.testing.assert_allclose(np.linalg.norm(r.corner_normal, axis=1), 1, atol=1e-12)
-    own = r.face_normal[mesh.corner_face]
-    assert (np.einsum("ij,ij->i", r.corner_normal, own)[np.abs(own).sum(1) > 0] > 0).all()
+    for sharp in ("average", "face"):
+        r = compute_normals(mesh, weights, sharp_corners=sharp)
+        assert np.isfinite(r.corner_normal).all()
+        np.testing.assert_allclose(np.linalg.norm(r.corner_normal, axis=1), 1, atol=1e-12)
+        own = r.face_normal[mesh.corner_face]
+        away = int((np.einsum("ij,ij->i", r.corner_normal, own)[np.abs(own).sum(1) > 0] <= 0).sum())
+        assert away == (r.stats["facing_away_corners"] if sharp == "average" else 0)
 
 
 @pytest.mark.parametrize("path", FILES, ids=[p.name for p in FILES])
@@ -28,22 +33,23 @@ def test_fast_engine_equals_literal_one(path):
 
 
 @pytest.mark.parametrize(
-    ("name", "faces", "classes", "flipped"),
+    ("name", "faces", "classes", "flipped", "folds"),
     [
-        ("spot.obj", 5856, 1, 0),  # closed, consistent, outward: nothing to flip
-        ("decimated-knight.off", 1000, 1, 0),
-        ("cube4-shuffled.off", 6, 1, 1),  # 4 of 12 edges inconsistent: one quad flipped
-        ("shared.STL", 24, 2, 0),  # two boxes sharing an edge: one class each
-        ("halftunnel.off", 784, 1, 0),
-        ("suzanne.obj", 500, 3, 0),  # head and two eyes
+        ("spot.obj", 5856, 1, 0, False),  # closed, consistent, outward: nothing to flip
+        ("decimated-knight.off", 1000, 1, 0, True),  # spikes: sharp folds
+        ("cube4-shuffled.off", 6, 1, 1, False),  # 4 of 12 edges inconsistent: one quad flipped
+        ("shared.STL", 24, 2, 0, False),  # two boxes sharing an edge: one class each
+        ("halftunnel.off", 784, 1, 0, False),
+        ("suzanne.obj", 500, 3, 0, True),  # head and two eyes; folds at the eyes and ears
     ],
 )
-def test_known_topology(name, faces, classes, flipped):
+def test_known_topology(name, faces, classes, flipped, folds):
     mesh = load_mesh(REAL_MESHES / name)
     r = compute_normals(mesh)
     assert r.stats["faces"] == faces
     assert r.stats["classes"] == classes
     assert r.stats["flipped_faces"] == flipped
+    assert (r.stats["facing_away_corners"] > 0) == folds
 
 
 def test_cube4_shuffled_faces_outward():

@@ -25,9 +25,9 @@ from app.mesh import PolygonMesh
 from app.normals.classes import Classes, equivalence_classes
 from app.normals.edges import EdgeTable, edge_table, good_neighbour_edges
 from app.normals.face_normals import FaceNormals, face_normals
-from app.normals.fans import Fans, Weights, corner_normals
+from app.normals.fans import Fans, SharpCorners, Weights, corner_normals
 
-__all__ = ["NormalsResult", "Weights", "compute_normals", "oriented_faces"]
+__all__ = ["NormalsResult", "SharpCorners", "Weights", "compute_normals", "oriented_faces"]
 
 
 @dataclass
@@ -64,6 +64,7 @@ def compute_normals(
     mesh: PolygonMesh,
     weights: Weights | str = Weights.ANGLE,
     crease_deg: float | None = None,
+    sharp_corners: SharpCorners | str = SharpCorners.AVERAGE,
 ) -> NormalsResult:
     """Run the three passes on ``mesh``.
 
@@ -74,14 +75,18 @@ def compute_normals(
     crease_deg : stop averaging across edges whose faces meet at more than this dihedral
         angle (degrees); None averages across every fan edge. Creases, materials and
         smoothing groups never split a class, so orientation still spans them.
+    sharp_corners : "average" (default, the paper's rule: every corner gets its fan's mean)
+        or "face" (a corner whose fan mean faces away from its own face takes the face
+        normal instead; ``stats["facing_away_corners"]`` counts such corners either way)
     """
     t0 = time.perf_counter()
     weights = Weights(weights)
+    sharp_corners = SharpCorners(sharp_corners)
     fn = face_normals(mesh)
     edges = edge_table(mesh)
     good = good_neighbour_edges(mesh, edges)
     classes = equivalence_classes(mesh, edges, good, fn)
-    fans = corner_normals(mesh, edges, fn, classes, weights, crease_deg)
+    fans = corner_normals(mesh, edges, fn, classes, weights, crease_deg, sharp_corners)
     seconds = time.perf_counter() - t0
 
     face_normal = fn.unit * classes.face_sign[:, None]
@@ -101,9 +106,11 @@ def compute_normals(
         "fans": fans.n_fans,
         "nonorientable_fans": fans.nonorientable_fans,
         "fallback_corners": fans.fallback_corners,
+        "facing_away_corners": fans.facing_away_corners,
         "output_vertices": fans.n_output,
         "weights": weights.value,
         "crease_deg": crease_deg,
+        "sharp_corners": sharp_corners.value,
         "seconds": seconds,
     }
     return NormalsResult(

@@ -32,6 +32,14 @@ from app.normals.signed_union import flatten, new_forest, union
 FALLBACK_NORMAL = np.array([0.0, 0.0, 1.0])
 
 
+class SharpCorners(str, Enum):
+    """What a corner gets when its fan's mean faces away from its own face (a sharp fold:
+    a bowtie, a fin folded back onto its neighbour)."""
+
+    AVERAGE = "average"  #: the paper's rule: the fan's mean, whatever it faces (default)
+    FACE = "face"  #: the corner's own face normal, so no corner is lit from behind its face
+
+
 class Weights(str, Enum):
     """How face normals are weighted in a fan's mean."""
 
@@ -54,8 +62,12 @@ class Fans:
     n_fans : int
     nonorientable_fans : int, fans around a vertex with an odd cycle: their corners take
         their own face's normal
-    fallback_corners : int, corners whose fan mean was zero or faced away from the corner's
-        own face; they take the face normal (or FALLBACK_NORMAL for a degenerate face)
+    fallback_corners : int, corners for which no mean exists (a zero mean, an odd cycle
+        around the vertex), plus, with ``SharpCorners.FACE``, the facing-away ones; they take
+        their face normal (or FALLBACK_NORMAL for a degenerate face)
+    facing_away_corners : int, corners whose fan mean faces away from their own
+        (non-degenerate) face; the paper's rule keeps the mean, ``SharpCorners.FACE``
+        replaces it
     """
 
     corner_normal: np.ndarray
@@ -64,6 +76,7 @@ class Fans:
     n_fans: int
     nonorientable_fans: int
     fallback_corners: int
+    facing_away_corners: int
 
 
 @njit(cache=True, nogil=True)
@@ -142,8 +155,10 @@ def corner_normals(
     classes: Classes,
     weights: Weights = Weights.ANGLE,
     crease_deg: float | None = None,
+    sharp_corners: SharpCorners = SharpCorners.AVERAGE,
 ) -> Fans:
     """Fans of every corner and the corner normals; see the module docstring."""
+    sharp_corners = SharpCorners(sharp_corners)
     cos_crease = -3.0 if crease_deg is None else float(np.cos(np.radians(crease_deg)))
     root, parity, conflict = _fans(
         edges.use_start,
@@ -160,7 +175,7 @@ def corner_normals(
         fn.degenerate,
         cos_crease,
     )
-    normal, corner_output, n_output, n_fallback = _fan_kernel(
+    normal, corner_output, n_output, n_fallback, n_facing_away = _fan_kernel(
         root,
         parity,
         conflict,
@@ -170,6 +185,7 @@ def corner_normals(
         fn.degenerate,
         classes.face_sign,
         FALLBACK_NORMAL,
+        sharp_corners is SharpCorners.FACE,
     )
     is_root = root == np.arange(mesh.n_corners)
     return Fans(
@@ -179,11 +195,12 @@ def corner_normals(
         n_fans=int(is_root.sum()),
         nonorientable_fans=int((conflict & is_root).sum()),
         fallback_corners=int(n_fallback),
+        facing_away_corners=int(n_facing_away),
     )
 
 
 @njit(cache=True, nogil=True)
-def _fan_kernel(root, parity, conflict, w, corner_face, unit, degenerate, face_sign, fallback_normal):
+def _fan_kernel(root, parity, conflict, w, corner_face, unit, degenerate, face_sign, fallback_normal, face_if_away):
     """Fan means, fallbacks and output vertex numbering, in two loops over the corners.
 
     A fan's sum is kept in the frame of its root corner's input winding; a corner with
@@ -214,6 +231,7 @@ def _fan_kernel(root, parity, conflict, w, corner_face, unit, degenerate, face_s
     number = np.full(2 * n_fans, -1, np.int64)  # output vertex of (fan, outward sign)
     n_output = 0
     n_fallback = 0
+    n_facing_away = 0
     for c in range(n):
         f = corner_face[c]
         r = fan[c]
@@ -221,9 +239,14 @@ def _fan_kernel(root, parity, conflict, w, corner_face, unit, degenerate, face_s
         x, y, z = s * fan_sum[r, 0], s * fan_sum[r, 1], s * fan_sum[r, 2]
         length = np.sqrt(x * x + y * y + z * z)
         facing = x * unit[f, 0] + y * unit[f, 1] + z * unit[f, 2]
-        # Fallbacks, each stated once: an odd cycle around the vertex, a zero mean, or a mean
-        # facing away from the corner's own (non-degenerate) face: take the face normal.
-        fallback = conflict[root[c]] or length <= 1e-300 or (not degenerate[f] and facing <= 0.0)
+        # Fallbacks, each stated once: where no mean exists (an odd cycle around the vertex,
+        # a zero mean) take the face normal. A mean facing away from the corner's own
+        # (non-degenerate) face is still the paper's average; only SharpCorners.FACE
+        # replaces it by the face normal.
+        away = not conflict[root[c]] and not degenerate[f] and facing <= 0.0 and length > 1e-300
+        if away:
+            n_facing_away += 1
+        fallback = conflict[root[c]] or length <= 1e-300 or (face_if_away and away)
         if fallback:
             n_fallback += 1
             if degenerate[f]:
@@ -241,4 +264,4 @@ def _fan_kernel(root, parity, conflict, w, corner_face, unit, degenerate, face_s
             number[key] = n_output
             n_output += 1
         output[c] = number[key]
-    return normal, output, n_output, n_fallback
+    return normal, output, n_output, n_fallback, n_facing_away

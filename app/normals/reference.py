@@ -28,9 +28,12 @@ def _edge(a, b):
     return (a, b) if a < b else (b, a)
 
 
-def reference_normals(mesh: PolygonMesh, weights="angle", crease_deg=None):
+def reference_normals(mesh: PolygonMesh, weights="angle", crease_deg=None, sharp_corners="average"):
     """Returns a dict: face_class (list), orientable (list per class), face_sign (list),
-    corner_normal ((C, 3) array), n_output (int)."""
+    corner_normal ((C, 3) array), n_output (int), facing_away (int).
+
+    ``sharp_corners="average"`` keeps a fan's mean even where it faces away from the
+    corner's own face (the paper); ``"face"`` takes the face normal there."""
     fn: FaceNormals = face_normals(mesh)
     faces = mesh.faces_list()
     n_faces = len(faces)
@@ -153,6 +156,7 @@ def reference_normals(mesh: PolygonMesh, weights="angle", crease_deg=None):
 
     corner_normal = np.zeros((mesh.n_corners, 3))
     output_keys = {}
+    facing_away = 0
     for f, vl in enumerate(faces):
         k = len(vl)
         for i in range(k):
@@ -196,7 +200,9 @@ def reference_normals(mesh: PolygonMesh, weights="angle", crease_deg=None):
                 total += s * weight(g, c) * fn.unit[g]
             length = float(np.linalg.norm(total))
             facing = float(total @ fn.unit[f])
-            if odd or length <= 1e-300 or (not fn.degenerate[f] and facing <= 0.0):
+            away = not odd and length > 1e-300 and not fn.degenerate[f] and facing <= 0.0
+            facing_away += away
+            if odd or length <= 1e-300 or (away and sharp_corners == "face"):
                 n = FALLBACK_NORMAL if fn.degenerate[f] else face_sign[f] * fn.unit[f]
                 output_keys[("own", corner)] = True
             else:
@@ -210,4 +216,5 @@ def reference_normals(mesh: PolygonMesh, weights="angle", crease_deg=None):
         "face_sign": face_sign,
         "corner_normal": corner_normal,
         "n_output": len(output_keys),
+        "facing_away": facing_away,
     }
