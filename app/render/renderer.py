@@ -147,27 +147,67 @@ class Renderer:
             vao = scene.vertex_array(primitive, prog)
             vao.render(moderngl.LINES_ADJACENCY if primitive in ("pair", "quad") else moderngl.TRIANGLES)
 
+    def limits(self) -> dict:
+        """What this context can draw into: the largest side, the sample counts it takes."""
+        info = self.ctx.info
+        sides = [info.get("GL_MAX_TEXTURE_SIZE"), info.get("GL_MAX_RENDERBUFFER_SIZE")]
+        sides += list(info.get("GL_MAX_VIEWPORT_DIMS") or ())
+        max_side = min(int(x) for x in sides if x)
+        counts = [1]
+        while counts[-1] * 2 <= self.ctx.max_samples:
+            counts.append(counts[-1] * 2)
+        return {"max_side": max_side, "samples": counts}
+
+    def check_target(self, size: tuple[int, int], samples: int) -> None:
+        """Raise PhongError, before any drawing, for a size or sample count this context
+        cannot take, or whose framebuffers and read-back would not fit in memory."""
+        limits = self.limits()
+        if samples not in limits["samples"]:
+            allowed = ", ".join(map(str, limits["samples"]))
+            raise PhongError(f"--samples {samples}: this renderer takes {allowed}")
+        w, h = size
+        if max(w, h) > limits["max_side"]:
+            raise PhongError(f"--size {w}x{h}: this renderer draws at most {limits['max_side']} pixels a side")
+        need = target_bytes(size, samples)
+        available = available_memory()
+        if available is not None and need > 0.8 * available:
+            raise PhongError(
+                f"--size {w}x{h} with --samples {samples} needs about {need / 2**30:.1f} GiB for its framebuffers and "
+                f"read-back; {available / 2**30:.1f} GiB of memory is available: use a smaller size or fewer samples"
+            )
+
     def target(self, size: tuple[int, int], samples: int, tag: str = ""):
         """(framebuffer to draw in, single-sample framebuffer to read, resolve pairs),
         cached per size and sample count. With MSAA each attachment is resolved through a
-        pair of one-attachment framebuffers, so the blit is unambiguous."""
+        pair of one-attachment framebuffers, so the blit is unambiguous. A size or sample
+        count the context cannot take is a PhongError (:meth:`check_target`)."""
+        import moderngl
+
         key = (size, samples, tag)
         if key not in self._targets:
-            ctx = self.ctx
-            textures = [ctx.texture(size, 4, dtype="f4") for _ in range(3)]
-            resolve = ctx.framebuffer(color_attachments=textures, depth_attachment=ctx.depth_renderbuffer(size))
-            draw, pairs = resolve, []
-            if samples > 1:
-                buffers = [ctx.renderbuffer(size, 4, samples=samples, dtype="f4") for _ in range(3)]
-                draw = ctx.framebuffer(
-                    color_attachments=buffers, depth_attachment=ctx.depth_renderbuffer(size, samples=samples)
-                )
-                pairs = [
-                    (ctx.framebuffer(color_attachments=[t]), ctx.framebuffer(color_attachments=[b]))
-                    for t, b in zip(textures, buffers, strict=True)
-                ]
-            self._targets[key] = (draw, resolve, pairs)
+            self.check_target(size, samples)
+            try:
+                self._targets[key] = self._new_target(size, samples)
+            except moderngl.Error as exc:  # GL_OUT_OF_MEMORY and the like
+                w, h = size
+                raise PhongError(f"cannot make a {w}x{h} framebuffer with {samples} samples: {exc}") from None
         return self._targets[key]
+
+    def _new_target(self, size, samples):
+        ctx = self.ctx
+        textures = [ctx.texture(size, 4, dtype="f4") for _ in range(3)]
+        resolve = ctx.framebuffer(color_attachments=textures, depth_attachment=ctx.depth_renderbuffer(size))
+        draw, pairs = resolve, []
+        if samples > 1:
+            buffers = [ctx.renderbuffer(size, 4, samples=samples, dtype="f4") for _ in range(3)]
+            draw = ctx.framebuffer(
+                color_attachments=buffers, depth_attachment=ctx.depth_renderbuffer(size, samples=samples)
+            )
+            pairs = [
+                (ctx.framebuffer(color_attachments=[t]), ctx.framebuffer(color_attachments=[b]))
+                for t, b in zip(textures, buffers, strict=True)
+            ]
+        return draw, resolve, pairs
 
     def render(
         self,
@@ -188,13 +228,19 @@ class Renderer:
         """Render into the cached offscreen target ``tag`` and resolve it on the GPU; the
         single-sample framebuffer (beauty, premultiplied by coverage; normal; position).
         ``overlay(camera)``, if given, draws more (the viewer's lines) before the resolve."""
-        max_samples = self.ctx.max_samples
-        if samples < 1 or samples > max_samples:
-            raise PhongError(f"--samples {samples}: expected 1..{max_samples} on this renderer")
         draw, resolve, pairs = self.target(tuple(size), samples, tag)
         draw.use()
         draw.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
-        self.draw(scene, camera, mode, rig, pipeline)
+        if overlay is not None:
+            # Overlay lines lie on the surface, so their depth equals its depth up to how
+            # each rasterizes: push the surface back by its own depth slope plus a few units
+            # (glPolygonOffset, filled primitives only), or lines break into dashes where
+            # the surface is seen at a grazing angle.
+            self.ctx.polygon_offset = OVERLAY_POLYGON_OFFSET
+        try:
+            self.draw(scene, camera, mode, rig, pipeline)
+        finally:
+            self.ctx.polygon_offset = (0.0, 0.0)
         if overlay is not None:
             overlay(camera)
         for dst, src in pairs:
@@ -221,3 +267,30 @@ class Renderer:
         n = np.divide(n, length, out=np.zeros_like(n), where=length > 0)
         pos = position[..., :3] * inv
         return Frame(np.concatenate([rgb, alpha[..., None]], axis=2), n, pos, coverage)
+
+
+#: glPolygonOffset (factor, units) for the surface under overlay lines.
+OVERLAY_POLYGON_OFFSET = (1.0, 2.0)
+
+#: Bytes per pixel: three RGBA float attachments (beauty, normal, position) and a depth
+#: buffer per sample, and what reading them back allocates on the host.
+ATTACHMENT_BYTES = 3 * 16 + 4
+READBACK_BYTES = 256
+
+
+def target_bytes(size: tuple[int, int], samples: int) -> int:
+    """An upper estimate of the memory one offscreen target and its read-back take."""
+    per_sample = ATTACHMENT_BYTES * (1 + (samples if samples > 1 else 0))
+    return size[0] * size[1] * (per_sample + READBACK_BYTES)
+
+
+def available_memory() -> int | None:
+    """MemAvailable from /proc/meminfo in bytes (None where there is none)."""
+    try:
+        with open("/proc/meminfo") as fh:
+            for line in fh:
+                if line.startswith("MemAvailable:"):
+                    return int(line.split()[1]) * 1024
+    except (OSError, ValueError, IndexError):
+        pass
+    return None
