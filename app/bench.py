@@ -17,25 +17,32 @@ from pathlib import Path
 
 import numpy as np
 
+from app.cliargs import count, fraction, subdivision_list
+
 
 def add_parser(sub) -> None:
     p = sub.add_parser("bench", help="benchmarks (timings as ratios, measured in one run)")
     bsub = p.add_subparsers(dest="bench", required=True, metavar="BENCH")
     n = bsub.add_parser("normals", help="the normals engine against trimesh")
     n.add_argument(
-        "--subdivisions", default="7,8", help="icosphere subdivisions (7: 327,680 faces, 8: 1,310,720), comma separated"
+        "--subdivisions",
+        type=subdivision_list,
+        default=[7, 8],
+        help="icosphere subdivisions, comma separated (default 7,8: 327,680 and 1,310,720 faces)",
     )
-    n.add_argument("--flip", type=float, default=0.3, help="fraction of faces flipped (default 0.3)")
-    n.add_argument("--repeat", type=int, default=5, help="runs of the passes per size (median)")
-    n.add_argument("--command-repeat", type=int, default=3, help="runs of the whole command per size (median)")
-    n.add_argument("--trimesh-repeat", type=int, default=1, help="runs of trimesh per size (median; 20-90 s each)")
+    n.add_argument("--flip", type=fraction, default=0.3, help="fraction of faces flipped (default 0.3)")
+    n.add_argument("--repeat", type=count, default=5, help="runs of the passes per size (median; default 5)")
+    n.add_argument(
+        "--command-repeat", type=count, default=3, help="runs of the whole command per size (median; default 3)"
+    )
+    n.add_argument(
+        "--trimesh-repeat", type=count, default=1, help="runs of trimesh per size (median; 20-90 s each; default 1)"
+    )
     n.add_argument("--no-trimesh", action="store_true", help="skip trimesh (slow on 1.3 M faces)")
     n.add_argument("--json", action="store_true", help="print JSON instead of a table")
     n.set_defaults(run=_run_bench_normals)
-    try:
-        from app.render import bench as render_bench
-    except ImportError:  # the renderer is optional for the normals engine
-        return
+    from app.render import bench as render_bench
+
     render_bench.add_parser(bsub)
 
 
@@ -91,7 +98,7 @@ def _run_bench_normals(args) -> int:
     from app.normals import compute_normals
 
     rows = []
-    subdivisions = [int(s) for s in args.subdivisions.split(",")]
+    subdivisions = args.subdivisions
     with tempfile.TemporaryDirectory(prefix="phong-bench-") as tmp:
         tmp = Path(tmp)
         for sub in sorted(subdivisions):

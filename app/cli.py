@@ -12,6 +12,7 @@ import sys
 import time
 from pathlib import Path
 
+from app.cliargs import add_sharp_corners, degrees, non_negative
 from app.errors import PhongError
 
 EXIT_ERROR = 2
@@ -41,52 +42,28 @@ def _normals_parser(sub):
         default="angle",
         help="face weights in a fan's mean (default angle; uniform is the paper's 1/k)",
     )
+    add_sharp_corners(p)
     p.add_argument(
         "--crease",
-        type=_degrees,
+        type=degrees,
         default=None,
         metavar="DEG",
-        help="do not average across edges sharper than DEG degrees",
+        help="do not average across edges sharper than DEG degrees (default: average across every fan edge)",
     )
     p.add_argument(
         "--weld",
-        type=_non_negative,
+        type=non_negative,
         default=None,
         metavar="TOL",
-        help="merge vertices closer than TOL before computing (STL: equal positions by default)",
+        help="merge vertices closer than TOL before computing (default: none; STL: equal positions)",
     )
-    p.add_argument("--report", default=None, metavar="REPORT.json", help="write the statistics as JSON")
+    p.add_argument("--report", default=None, metavar="REPORT.json", help="write the statistics as JSON (default: none)")
     p.set_defaults(run=_run_normals)
-
-
-def _degrees(text: str) -> float:
-    value = _number(text)
-    if not 0.0 <= value <= 180.0:
-        raise argparse.ArgumentTypeError(f"{text!r} is not an angle in degrees between 0 and 180")
-    return value
-
-
-def _non_negative(text: str) -> float:
-    value = _number(text)
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"{text!r} is negative, expected a distance >= 0")
-    return value
-
-
-def _number(text: str) -> float:
-    import math
-
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
-    if not math.isfinite(value):
-        raise argparse.ArgumentTypeError(f"{text!r} is not a finite number")
-    return value
 
 
 def _run_normals(args) -> int:
     from app.meshio import WRITERS, load_mesh_reporting, save_mesh
+    from app.meshio.atomic import atomic_output, check_outputs, make_output_folder
     from app.normals import compute_normals
 
     inputs = [Path(p) for p in args.inputs]
@@ -96,24 +73,23 @@ def _run_normals(args) -> int:
         if out.exists() and not out.is_dir():
             raise PhongError(f"{out}: is a file; with several inputs -o must be a folder")
         targets = [out / f"{p.stem}.{args.format}" for p in inputs]
-        if len({t.name for t in targets}) < len(targets):
-            raise PhongError(f"{out}: two inputs have the same name; their outputs would collide")
     else:
         if out.suffix.lower() not in WRITERS:
             raise PhongError(f"{out}: unknown output extension {out.suffix!r}, expected one of {', '.join(WRITERS)}")
         targets = [out]
-    for src, dst in zip(inputs, targets, strict=True):
-        if dst.exists() and src.exists() and dst.resolve() == src.resolve():
-            raise PhongError(f"{dst}: is the input file; refusing to overwrite an input")
     if several:
-        out.mkdir(parents=True, exist_ok=True)
+        make_output_folder(out)
+    outputs = [(f"output mesh of {src}", dst) for src, dst in zip(inputs, targets, strict=True)]
+    if args.report:
+        outputs.append(("--report", args.report))
+    check_outputs(inputs, outputs)
 
     reports = []
     progress = _progress(len(inputs), several)
     for src, dst in zip(inputs, targets, strict=True):
         t0 = time.perf_counter()
         mesh = load_mesh_reporting(src, args.weld)
-        result = compute_normals(mesh, args.weights, args.crease)
+        result = compute_normals(mesh, args.weights, args.crease, args.sharp_corners or "average")
         save_mesh(dst, mesh, result)
         report = {"input": str(src), "output": str(dst), **result.stats}
         report["compute_seconds"] = report.pop("seconds")
@@ -128,8 +104,6 @@ def _run_normals(args) -> int:
         for r in reports:
             print(_summary(r))
     if args.report:
-        from app.meshio.atomic import atomic_output
-
         payload = reports[0] if not several else {"files": reports}
         with atomic_output(args.report, "w") as fh:
             json.dump(payload, fh, indent=2)
@@ -154,8 +128,15 @@ def _summary(r: dict) -> str:
     )
 
 
+class Parser(argparse.ArgumentParser):
+    """argparse with a one-line error (the usage block is what --help is for)."""
+
+    def error(self, message: str):
+        self.exit(EXIT_ERROR, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = Parser(
         prog="phong-revisited",
         description="van Overveld & Wyvill, Phong Normal Interpolation Revisited (1997): "
         "vertex normals for any polygon soup and quadratic normal interpolation.",
@@ -181,6 +162,14 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
+    from app.meshio.atomic import Terminated, terminate_on_sigterm
+
+    # A file name that is not valid UTF-8 (kept by Python as surrogate escapes) must not
+    # turn a message about it into a UnicodeEncodeError.
+    for stream in (sys.stdout, sys.stderr):
+        if hasattr(stream, "reconfigure"):
+            stream.reconfigure(errors="backslashreplace")
+    terminate_on_sigterm()
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
@@ -188,9 +177,16 @@ def main(argv: list[str] | None = None) -> int:
     except PhongError as exc:
         print(f"phong-revisited: error: {exc}", file=sys.stderr)
         return EXIT_ERROR
+    except OSError as exc:  # the environment refused (a file vanished, a device is full): still one line
+        where = f"{exc.filename}: " if exc.filename else ""
+        print(f"phong-revisited: error: {where}{exc.strerror or exc}", file=sys.stderr)
+        return EXIT_ERROR
     except KeyboardInterrupt:
         print("phong-revisited: interrupted", file=sys.stderr)
         return 130
+    except Terminated:
+        print("phong-revisited: terminated", file=sys.stderr)
+        return 143
 
 
 if __name__ == "__main__":

@@ -23,18 +23,10 @@ def _pyplot():
 
 def _save(fig, path: Path) -> None:
     """Save atomically (matplotlib writes in place)."""
-    import os
-    import tempfile
+    from app.meshio.atomic import atomic_path
 
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=path.suffix, dir=path.parent)
-    os.close(fd)
-    try:
+    with atomic_path(path, suffix=path.suffix) as tmp:
         fig.savefig(tmp, facecolor=fig.get_facecolor())
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    except BaseException:
-        os.unlink(tmp)
-        raise
 
 
 def plate_grid(path: Path, title: str, panels: list[tuple[str, np.ndarray]]) -> None:

@@ -115,9 +115,8 @@ def write_table(out: Path, rows, factors) -> None:
 def run(args) -> int:
     from tqdm import tqdm
 
-    from app.errors import PhongError
     from app.figures import figure4
-    from app.meshio.atomic import atomic_output
+    from app.meshio.atomic import atomic_output, make_output_folder
     from app.models import plate_a, plate_b
     from app.normal_error import error_table, finer_factor, markdown
     from app.render.command import parse_size
@@ -127,9 +126,7 @@ def run(args) -> int:
     t0 = time.perf_counter()
     size = parse_size(args.size)
     out = Path(args.output)
-    if out.exists() and not out.is_dir():
-        raise PhongError(f"{out}: is a file, expected a folder for the plates")
-    out.mkdir(parents=True, exist_ok=True)
+    make_output_folder(out, "plates folder")
     surfaces = all_surfaces()
     bar = tqdm(total=3 + 4 * len(surfaces), unit="step", file=sys.stderr, disable=None, desc="plates")
     renderer = Renderer()

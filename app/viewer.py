@@ -16,8 +16,10 @@ from pathlib import Path
 
 import numpy as np
 
+from app.cliargs import count
 from app.errors import PhongError
 from app.render import MODES
+from app.render.command import add_view_arguments
 
 BACKGROUND = (0.11, 0.11, 0.12)
 DIFF_MAX_DEG = 60.0
@@ -46,13 +48,24 @@ def add_parser(sub) -> None:
     p.add_argument("mesh", nargs="?", default=str(DEFAULT_MESH), metavar="MESH", help="OBJ, OFF, PLY or STL file")
     p.add_argument("--mode", default="quadratic", help=f"shading: {', '.join(MODES)} (default quadratic)")
     p.add_argument("--size", default="960x720", metavar="WxH", help="window size (default 960x720)")
-    p.add_argument("--view", default="30,20", metavar="AZ,EL", help="initial orbit angles in degrees")
-    p.add_argument("--samples", type=int, default=4, help="MSAA samples (default 4)")
-    p.add_argument("--normals", choices=("file", "compute"), default=None, help="as for render")
+    add_view_arguments(p)
+    p.add_argument(
+        "--samples", type=count, default=4, help="MSAA samples: 1, 2, 4, ... up to the renderer's limit (default 4)"
+    )
+    p.add_argument(
+        "--normals",
+        choices=("file", "compute"),
+        default=None,
+        help="the file's normals or the normals engine's (default: the file's when it has them)",
+    )
     p.add_argument("--keys", default="", metavar='"s d"', help="key presses to replay first (space-separated; "
-                   "names: space, esc, 1-4, letters, drop:PATH)")  # fmt: skip
-    p.add_argument("--exit-after", type=int, default=None, metavar="N", help="render N frames, then exit")
-    p.add_argument("--screenshot", default=None, metavar="FILE", help="save the last frame to FILE (PNG)")
+                   "names: space, esc, 1-4, letters, drop:PATH; default none)")  # fmt: skip
+    p.add_argument(
+        "--exit-after", type=count, default=None, metavar="N", help="render N frames, then exit (default: run)"
+    )
+    p.add_argument(
+        "--screenshot", default=None, metavar="FILE", help="save the last frame to FILE (PNG; default: none)"
+    )
     p.set_defaults(run=run)
 
 
@@ -90,7 +103,7 @@ def turn(basis: np.ndarray, q: np.ndarray) -> np.ndarray:
 class Viewer:
     """The window's state and its frame; keys and mouse change the state."""
 
-    def __init__(self, window, size, mesh_path, mode, view, samples, normals_source):
+    def __init__(self, window, size, mesh_path, mode, view, samples, normals_source, up="y"):
         import moderngl
 
         from app.render.camera import orbit_basis
@@ -112,7 +125,8 @@ class Viewer:
         self.wire = False
         self.whiskers = False
         self.rotate = False
-        self.basis = orbit_basis(*view)
+        self.up = up
+        self.basis = orbit_basis(*view, up)
         self.zoom = 1.0
         self.pan = np.zeros(3)
         self.size = size
@@ -362,6 +376,7 @@ def open_window(size, title):
 def run(args) -> int:
     import glfw
 
+    from app.meshio.atomic import check_outputs
     from app.render.command import parse_size
     from app.render.lights import parse_vector
 
@@ -370,16 +385,16 @@ def run(args) -> int:
     size = parse_size(args.size)
     view = parse_vector(args.view, 2, "--view")
     keys = parse_keys(args.keys)
-    if args.exit_after is not None and args.exit_after < 1:
-        raise PhongError(f"--exit-after {args.exit_after}: expected at least 1 frame")
     if args.screenshot and Path(args.screenshot).suffix.lower() != ".png":
         raise PhongError(f"{args.screenshot}: expected a .png file for the screenshot")
-    if not Path(args.mesh).exists():
+    if not Path(args.mesh).is_file():
         raise PhongError(f"{args.mesh}: no such file")
+    if args.screenshot:
+        check_outputs([args.mesh], [("--screenshot", args.screenshot)])
     window = open_window(size, "phong-revisited")
     try:
         viewer = Viewer(window, glfw.get_framebuffer_size(window), args.mesh, args.mode, view, args.samples,
-                        args.normals)  # fmt: skip
+                        args.normals, args.up)  # fmt: skip
         _install_callbacks(window, viewer)
         for k in keys:
             if not viewer.key(k):
@@ -388,8 +403,8 @@ def run(args) -> int:
         last = time.perf_counter()
         while not glfw.window_should_close(window):
             now = time.perf_counter()
-            if viewer.rotate:  # turn the object 30 degrees a second about +y (at least a step a frame)
-                viewer.basis = viewer.basis @ _y_rotation(30.0 * max(min(now - last, 0.1), 1 / 60))
+            if viewer.rotate:  # turn the object 30 degrees a second about its up axis (at least a step a frame)
+                viewer.basis = viewer.basis @ _up_rotation(30.0 * max(min(now - last, 0.1), 1 / 60), viewer.up)
             last = now
             viewer.render()
             glfw.swap_buffers(window)
@@ -406,10 +421,15 @@ def run(args) -> int:
     return 0
 
 
-def _y_rotation(deg: float) -> np.ndarray:
+def _up_rotation(deg: float, up: str = "y") -> np.ndarray:
+    """(3, 3) the world rotation by ``deg`` about the ``up`` axis."""
+    from app.render.camera import UP_ROTATIONS
+
     a = np.radians(deg)
     c, s = np.cos(a), np.sin(a)
-    return np.array([[c, 0.0, -s], [0.0, 1.0, 0.0], [s, 0.0, c]])
+    about_y = np.array([[c, 0.0, -s], [0.0, 1.0, 0.0], [s, 0.0, c]])
+    turn_frame = UP_ROTATIONS[up]
+    return turn_frame @ about_y @ turn_frame.T
 
 
 def _install_callbacks(window, viewer: Viewer) -> None:

@@ -195,7 +195,17 @@ def test_render_command_writes_png_with_alpha_and_exr_aovs(tmp_path):
         (["--view", "1,2,3"], "--view '1,2,3': expected 2 comma-separated"),
         (["--aov", "normal"], "the normal AOV is float data, expected an .exr file"),
         (["--light", "1,1"], "expected 'x,y,z:r,g,b'"),
-        (["--samples", "1000"], "--samples 1000: expected 1.."),
+        (["--samples", "1000"], "--samples 1000: this renderer takes 1, 2"),
+        (["--samples", "3"], "--samples 3: this renderer takes 1, 2"),
+        (["--samples", "0"], "argument --samples: '0' is less than 1"),
+        (["--size", "16384x16384"], "GiB of memory is available"),
+        (["--zoom", "0"], "argument --zoom: '0' is not positive"),
+        (["--zoom", "-1"], "argument --zoom: '-1' is not positive"),
+        (["--zoom", "nan"], "argument --zoom: 'nan' is not a finite number"),
+        (["--zoom", "inf"], "argument --zoom: 'inf' is not a finite number"),
+        (["--crease", "-5"], "argument --crease: '-5' is not an angle in degrees between 0 and 180"),
+        (["--crease", "nan"], "argument --crease: 'nan' is not a finite number"),
+        (["--up", "w"], "argument --up: invalid choice: 'w'"),
     ],
 )
 def test_render_bad_options(tmp_path, args, message):
@@ -211,6 +221,24 @@ def test_render_bad_meshes(tmp_path):
         assert p.returncode == 2 and message in p.stderr and "Traceback" not in p.stderr
     p = run("render", REAL_MESHES / "cube4-shuffled.off", "-o", tmp_path / "x.png", "--normals", "file")
     assert p.returncode == 2 and "has no normals" in p.stderr
+
+
+def test_render_applies_or_refuses_the_engines_options_on_a_file_with_normals(tmp_path):
+    """A file's normals are used by default; --crease (or --weights, --sharp-corners) asks
+    for computed ones and gets them; with --normals file it is refused, not ignored."""
+    src = ROOT / "meshes" / "plate_a_coarse.obj"  # exact normals in the file
+    shots = {}
+    for name, extra in (("file", []), ("crease", ["--crease", "10"]), ("compute", ["--normals", "compute"])):
+        out = tmp_path / f"{name}.exr"
+        p = run("render", src, "-o", out, "--size", "96x96", "--aov", "normal", "--samples", "1", *extra)
+        assert p.returncode == 0, p.stderr
+        shots[name] = read_image(out)[..., :3]
+    # a 10-degree crease splits the zigzag's fans: its normals are no longer the file's radial ones
+    assert np.abs(shots["crease"] - shots["file"]).max() > 0.3
+    assert np.abs(shots["crease"] - shots["compute"]).max() > 0.3
+    p = run("render", src, "-o", tmp_path / "x.png", "--normals", "file", "--crease", "10", "--weights", "area")
+    assert p.returncode == 2 and "--weights and --crease set how normals are computed" in p.stderr
+    assert not (tmp_path / "x.png").exists()
 
 
 def test_no_gl_context_says_what_to_install(monkeypatch):

@@ -21,6 +21,8 @@ import time
 
 import numpy as np
 
+from app.cliargs import count, subdivisions
+
 ROUNDS = 60
 
 
@@ -29,11 +31,13 @@ def add_parser(bsub) -> None:
     p.add_argument("--size", default="1280x960", metavar="WxH", help="frame size (default 1280x960)")
     p.add_argument(
         "--rounds",
-        type=int,
+        type=count,
         default=ROUNDS,
         help=f"rounds of one frame per mode, the order rotating each round (default {ROUNDS})",
     )
-    p.add_argument("--subdivisions", type=int, default=5, help="icosphere subdivisions (5: 20,480 faces)")
+    p.add_argument(
+        "--subdivisions", type=subdivisions, default=5, help="icosphere subdivisions (default 5: 20,480 faces)"
+    )
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(run=run)
 

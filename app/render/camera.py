@@ -1,7 +1,9 @@
 """An orbit camera that frames a mesh: view and projection matrices in numpy.
 
 ``--view AZ,EL`` in degrees, +y up as in OBJ: AZ = 0, EL = 0 looks along -z from the +z
-side; EL = 90 looks straight down -y. The camera sits on the bounding sphere's axis at the
+side; EL = 90 looks straight down -y. ``--up z`` (CAD, STL) or ``--up x`` turns the same
+orbit so that axis is up: with z up, AZ = 0, EL = 0 looks along +y from the -y side (the
+front view of a Z-up modeller). The camera sits on the bounding sphere's axis at the
 distance where the sphere fills the narrower side of the frame.
 """
 
@@ -44,12 +46,24 @@ class Camera:
         return self.view[:3, :3]
 
 
-def orbit_basis(azimuth_deg: float, elevation_deg: float) -> np.ndarray:
-    """(3, 3) rows: the camera's right, up and backward axes for the orbit angles."""
+#: The rotation taking the +y-up orbit frame to each up axis: its columns are the images
+#: of x, y and z. Each is a proper rotation, so handedness and windings are kept.
+UP_ROTATIONS = {
+    "y": np.eye(3),
+    "z": np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]]),  # y -> z, z -> -y
+    "x": np.array([[0.0, 1.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.0, 1.0]]),  # y -> x, x -> -y
+}
+UP_AXES = tuple(UP_ROTATIONS)
+
+
+def orbit_basis(azimuth_deg: float, elevation_deg: float, up: str = "y") -> np.ndarray:
+    """(3, 3) rows: the camera's right, up and backward axes for the orbit angles, about
+    the ``up`` axis (``"x"``, ``"y"`` or ``"z"``)."""
     az, el = np.radians(azimuth_deg), np.radians(elevation_deg)
     back = np.array([np.cos(el) * np.sin(az), np.sin(el), np.cos(el) * np.cos(az)])
-    up = np.array([-np.sin(el) * np.sin(az), np.cos(el), -np.sin(el) * np.cos(az)])  # d back / d el
-    return np.stack([np.cross(up, back), up, back])
+    up_dir = np.array([-np.sin(el) * np.sin(az), np.cos(el), -np.sin(el) * np.cos(az)])  # d back / d el
+    rows = np.stack([np.cross(up_dir, back), up_dir, back])
+    return rows @ UP_ROTATIONS[up].T
 
 
 def framing_distance(radius: float, aspect: float, fov_y_deg: float = FOV_Y_DEG) -> float:
@@ -76,10 +90,11 @@ def from_basis(target, basis: np.ndarray, distance: float, radius: float, aspect
 
 
 def orbit(centre, radius: float, azimuth_deg: float, elevation_deg: float, aspect: float, zoom: float = 1.0,
-          fov_y_deg: float = FOV_Y_DEG) -> Camera:  # fmt: skip
-    """The camera looking at ``centre`` from direction (AZ, EL) framing a sphere of ``radius``."""
+          fov_y_deg: float = FOV_Y_DEG, up: str = "y") -> Camera:  # fmt: skip
+    """The camera looking at ``centre`` from direction (AZ, EL) framing a sphere of ``radius``,
+    with ``up`` (``"x"``, ``"y"``, ``"z"``) the mesh's up axis."""
     distance = framing_distance(radius, aspect, fov_y_deg) / zoom
-    return from_basis(centre, orbit_basis(azimuth_deg, elevation_deg), distance, radius, aspect, fov_y_deg)
+    return from_basis(centre, orbit_basis(azimuth_deg, elevation_deg, up), distance, radius, aspect, fov_y_deg)
 
 
 def bounding_sphere(points: np.ndarray) -> tuple[np.ndarray, float]:

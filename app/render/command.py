@@ -6,8 +6,10 @@ from pathlib import Path
 
 import numpy as np
 
+from app.cliargs import add_sharp_corners, count, degrees, positive
 from app.errors import PhongError
 from app.render import MODES
+from app.render.camera import UP_AXES
 
 AOVS = ("beauty", "normal", "position")
 
@@ -23,25 +25,18 @@ def add_parser(sub) -> None:
     p.add_argument("-o", "--output", required=True, metavar="OUT", help="image file: .png or .exr")
     p.add_argument("--mode", default="quadratic", help=f"shading: {', '.join(MODES)} (default quadratic)")
     p.add_argument("--size", default="800x600", metavar="WxH", help="image size in pixels (default 800x600)")
-    p.add_argument("--view", default="30,20", metavar="AZ,EL", help="orbit angles in degrees (default 30,20)")
-    p.add_argument("--zoom", type=float, default=1.0, help="magnification of the automatic framing")
-    p.add_argument(
-        "--normals",
-        choices=("file", "compute"),
-        default=None,
-        help="use the file's normals (default when it has them) or compute them (the normals engine)",
-    )
-    p.add_argument(
-        "--weights", choices=("uniform", "area", "angle"), default="angle", help="face weights when computing normals"
-    )
-    p.add_argument("--crease", type=float, default=None, metavar="DEG", help="crease angle when computing normals")
+    add_view_arguments(p)
+    p.add_argument("--zoom", type=positive, default=1.0, help="magnification of the automatic framing (default 1)")
+    add_normals_arguments(p)
     p.add_argument(
         "--aov",
         choices=AOVS,
         default="beauty",
         help="beauty (PNG or EXR, with alpha), or the world-space normal or position (float EXR)",
     )
-    p.add_argument("--samples", type=int, default=4, help="MSAA samples (default 4; 1 disables)")
+    p.add_argument(
+        "--samples", type=count, default=4, help="MSAA samples: 1, 2, 4, ... up to the renderer's limit (default 4)"
+    )
     p.add_argument(
         "--light",
         action="append",
@@ -49,13 +44,49 @@ def add_parser(sub) -> None:
         help="a directional light in camera space (x right, y up, z to the viewer); up to three, "
         "replacing the default rig",
     )
-    p.add_argument("--diffuse", metavar="R,G,B", help="material albedo")
-    p.add_argument("--specular", metavar="R,G,B", help="specular colour")
-    p.add_argument("--shininess", type=float, help="Blinn-Phong exponent")
-    p.add_argument("--ambient", metavar="R,G,B", help="ambient light")
-    p.add_argument("--background", metavar="R,G,B,A", help="background colour (default transparent)")
-    p.add_argument("--exposure", type=float, help="multiplier before display encoding")
+    from app.render.lights import Rig
+
+    rig = Rig()
+    fmt = lambda v: ",".join(f"{x:g}" for x in v)  # noqa: E731
+    p.add_argument("--diffuse", metavar="R,G,B", help=f"material albedo (default {fmt(rig.diffuse)})")
+    p.add_argument("--specular", metavar="R,G,B", help=f"specular colour (default {fmt(rig.specular)})")
+    p.add_argument("--shininess", type=float, help=f"Blinn-Phong exponent (default {rig.shininess:g})")
+    p.add_argument("--ambient", metavar="R,G,B", help=f"ambient light (default {fmt(rig.ambient)})")
+    p.add_argument("--background", metavar="R,G,B,A", help="background colour (default 0,0,0,0: transparent)")
+    p.add_argument("--exposure", type=float, help=f"multiplier before display encoding (default {rig.exposure:g})")
     p.set_defaults(run=run)
+
+
+def add_view_arguments(p) -> None:
+    """``--view`` and ``--up``, shared by ``render`` and ``view``."""
+    p.add_argument("--view", default="30,20", metavar="AZ,EL", help="orbit angles in degrees (default 30,20)")
+    p.add_argument(
+        "--up",
+        choices=UP_AXES,
+        default="y",
+        help="the mesh's up axis (default y, as OBJ and glTF; z for most CAD and STL files, e.g. 3D prints)",
+    )
+
+
+def add_normals_arguments(p) -> None:
+    """``--normals``, ``--weights``, ``--crease`` and ``--sharp-corners``."""
+    p.add_argument(
+        "--normals",
+        choices=("file", "compute"),
+        default=None,
+        help="use the file's normals or compute them with the normals engine (default: the file's when it has "
+        "them and no --weights, --crease or --sharp-corners is given; compute otherwise)",
+    )
+    p.add_argument(
+        "--weights",
+        choices=("uniform", "area", "angle"),
+        default=None,
+        help="face weights when computing normals (default angle)",
+    )
+    p.add_argument(
+        "--crease", type=degrees, default=None, metavar="DEG", help="crease angle when computing normals (default none)"
+    )
+    add_sharp_corners(p)
 
 
 def parse_size(text: str) -> tuple[int, int]:
@@ -93,12 +124,25 @@ def rig_from_args(args):
     return rig
 
 
-def mesh_normals(mesh, source: str | None, weights="angle", crease=None):
-    """(corner normals (C, 3), face signs (F,)) from the file or from the normals engine."""
+def mesh_normals(mesh, source: str | None, weights=None, crease=None, sharp_corners=None):
+    """(corner normals (C, 3), face signs (F,)) from the file or from the normals engine.
+
+    ``source`` None picks the file's normals when it has them and none of the engine's
+    options is set; an engine option with ``source="file"`` is an error, not ignored."""
     from app.normals import compute_normals
 
+    engine_options = [
+        f"--{name}"
+        for name, value in (("weights", weights), ("crease", crease), ("sharp-corners", sharp_corners))
+        if value is not None
+    ]
     if source is None:
-        source = "file" if mesh.corner_normals is not None else "compute"
+        source = "file" if mesh.corner_normals is not None and not engine_options else "compute"
+    if source == "file" and engine_options:
+        raise PhongError(
+            f"{' and '.join(engine_options)} set how normals are computed, but --normals file uses the file's; "
+            "drop them or use --normals compute"
+        )
     if source == "file":
         if mesh.corner_normals is None:
             raise PhongError(f"{mesh.source}: --normals file, but the file has no normals")
@@ -107,12 +151,13 @@ def mesh_normals(mesh, source: str | None, weights="angle", crease=None):
         if not np.isfinite(n).all() or (length == 0).any():
             raise PhongError(f"{mesh.source}: the file's normals include zero or non-finite vectors")
         return n / length[:, None], np.ones(mesh.n_faces, dtype=np.int8)
-    r = compute_normals(mesh, weights, crease)
+    r = compute_normals(mesh, weights or "angle", crease, sharp_corners or "average")
     return r.corner_normal, r.face_sign
 
 
 def run(args) -> int:
     from app.meshio import load_mesh_reporting
+    from app.meshio.atomic import check_outputs
     from app.render.camera import orbit
     from app.render.geometry import shading_geometry
     from app.render.images import write_image
@@ -128,14 +173,14 @@ def run(args) -> int:
         raise PhongError(f"{out}: unknown image extension {out.suffix!r}, expected .png or .exr")
     if args.aov != "beauty" and out.suffix.lower() != ".exr":
         raise PhongError(f"{out}: the {args.aov} AOV is float data, expected an .exr file")
-    if not out.parent.is_dir() and str(out.parent):
-        raise PhongError(f"{out}: cannot write: folder {out.parent} does not exist")
+    check_outputs([args.mesh], [("output image", out)])
     rig = rig_from_args(args)
-    mesh = load_mesh_reporting(args.mesh)
-    normals, signs = mesh_normals(mesh, args.normals, args.weights, args.crease)
     renderer = Renderer()
+    renderer.check_target(size, args.samples)
+    mesh = load_mesh_reporting(args.mesh)
+    normals, signs = mesh_normals(mesh, args.normals, args.weights, args.crease, args.sharp_corners)
     geometry = shading_geometry(mesh, normals, signs)
-    camera = orbit(geometry.centre, geometry.radius, az, el, size[0] / size[1], zoom=args.zoom)
+    camera = orbit(geometry.centre, geometry.radius, az, el, size[0] / size[1], zoom=args.zoom, up=args.up)
     frame = renderer.render(renderer.scene(geometry), camera, args.mode, size, rig, samples=args.samples)
     image = {"beauty": frame.beauty, "normal": frame.normal, "position": frame.position}[args.aov]
     write_image(out, image)

@@ -6,13 +6,12 @@ so both ways, or it would premultiply on read and divide on write.
 
 from __future__ import annotations
 
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
 
 from app.errors import PhongError
+from app.meshio.atomic import atomic_path
 
 FORMATS = {".png": "uint8", ".exr": "float", ".tif": "uint16", ".tiff": "uint16"}
 
@@ -25,14 +24,9 @@ def write_image(path: str | Path, pixels: np.ndarray) -> None:
     ext = path.suffix.lower()
     if ext not in FORMATS:
         raise PhongError(f"{path}: unknown image extension {path.suffix!r}, expected one of {', '.join(FORMATS)}")
-    folder = path.parent if str(path.parent) else Path(".")
-    if not folder.is_dir():
-        raise PhongError(f"{path}: cannot write: folder {folder} does not exist")
     pixels = np.ascontiguousarray(pixels, dtype=np.float32)
     h, w, c = pixels.shape
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=ext, dir=folder)
-    os.close(fd)
-    try:
+    with atomic_path(path, suffix=ext) as tmp:
         out = oiio.ImageOutput.create(tmp)
         spec = oiio.ImageSpec(w, h, c, FORMATS[ext])
         if c == 4:
@@ -45,14 +39,6 @@ def write_image(path: str | Path, pixels: np.ndarray) -> None:
         out.close()
         if not ok:
             raise PhongError(f"{path}: cannot write: {out.geterror()}")
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
 
 
 def read_image(path: str | Path) -> np.ndarray:

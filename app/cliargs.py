@@ -1,0 +1,95 @@
+"""Argument types shared by the sub-commands: each refuses what it cannot use, in one line.
+
+argparse turns an ``ArgumentTypeError`` into ``phong-revisited X: error: argument --flag:
+...`` and exit status 2, like every other bad input.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+
+
+def number(text: str) -> float:
+    """A finite float."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"{text!r} is not a finite number")
+    return value
+
+
+def degrees(text: str) -> float:
+    """An angle in degrees in [0, 180] (a crease angle)."""
+    value = number(text)
+    if not 0.0 <= value <= 180.0:
+        raise argparse.ArgumentTypeError(f"{text!r} is not an angle in degrees between 0 and 180")
+    return value
+
+
+def non_negative(text: str) -> float:
+    """A finite float >= 0 (a distance)."""
+    value = number(text)
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"{text!r} is negative, expected a distance >= 0")
+    return value
+
+
+def positive(text: str) -> float:
+    """A finite float > 0 (a factor)."""
+    value = number(text)
+    if value <= 0:
+        raise argparse.ArgumentTypeError(f"{text!r} is not positive, expected a number > 0")
+    return value
+
+
+def count(text: str) -> int:
+    """An integer >= 1."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"{text!r} is less than 1, expected a whole number >= 1")
+    return value
+
+
+def fraction(text: str) -> float:
+    """A finite float in [0, 1]."""
+    value = number(text)
+    if not 0.0 <= value <= 1.0:
+        raise argparse.ArgumentTypeError(f"{text!r} is not between 0 and 1")
+    return value
+
+
+#: The finest icosphere the benchmarks make: 20 * 4**9 = 5,242,880 faces.
+MAX_SUBDIVISIONS = 9
+
+
+def subdivisions(text: str) -> int:
+    """An icosphere subdivision level, 0 .. MAX_SUBDIVISIONS."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+    if not 0 <= value <= MAX_SUBDIVISIONS:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a subdivision level between 0 and {MAX_SUBDIVISIONS}")
+    return value
+
+
+def subdivision_list(text: str) -> list[int]:
+    """Comma-separated subdivision levels, e.g. ``7,8``."""
+    return [subdivisions(t.strip()) for t in text.split(",")]
+
+
+def add_sharp_corners(p) -> None:
+    """``--sharp-corners`` (the engine's ``sharp_corners``), shared by ``normals`` and ``render``."""
+    p.add_argument(
+        "--sharp-corners",
+        choices=("average", "face"),
+        default=None,
+        help="a corner whose fan mean faces away from its own face: keep the mean (average, the paper's "
+        "rule, default) or take the face normal (face); the report counts them as facing_away_corners",
+    )
