@@ -163,19 +163,20 @@ class Viewer:
         self.mesh = mesh
         self.mesh_path = Path(path)
         self.title_note = ""
-        self.overlay_buffers = self._overlays(mesh, normals, geometry.radius)
+        self.overlay_buffers = self._overlays(mesh, normals, geometry)
         self.overlay_vaos = {k: self.ctx.vertex_array(self.lines, [(v, "3f", "in_position")])
                              for k, v in self.overlay_buffers.items()}  # fmt: skip
         print(f"loaded {self.mesh_path} ({mesh.n_faces} faces)", flush=True)
         return True
 
-    def _overlays(self, mesh, normals, radius):
-        """Line buffers: every face edge once (wireframe), a whisker per corner."""
+    def _overlays(self, mesh, normals, geometry):
+        """Line buffers in the geometry's object space: every face edge once (wireframe), a
+        whisker per corner."""
         from app.normals.edges import edge_table
 
-        wire = mesh.vertices[edge_table(mesh).edge_vertices].reshape(-1, 3).astype("f4")
-        p = mesh.vertices[mesh.corner_vertices]
-        whisk = np.stack([p, p + 0.06 * radius * normals], axis=1).reshape(-1, 3).astype("f4")
+        wire = geometry.to_object(mesh.vertices[edge_table(mesh).edge_vertices].reshape(-1, 3)).astype("f4")
+        p = geometry.to_object(mesh.vertices[mesh.corner_vertices])
+        whisk = np.stack([p, p + 0.06 * normals], axis=1).reshape(-1, 3).astype("f4")
         return {"wire": self.ctx.buffer(wire.tobytes()), "whiskers": self.ctx.buffer(whisk.tobytes())}
 
     # ------------------------------------------------------------------ camera
@@ -193,7 +194,7 @@ class Viewer:
 
         from app.render.camera import gl_bytes
 
-        self.lines["u_mvp"].write(gl_bytes(camera.view_projection))
+        self.lines["u_mvp"].write(gl_bytes(self.scene.geometry.object_camera(camera).view_projection))
         for name, on, color in (("wire", self.wire, WIRE_COLOR), ("whiskers", self.whiskers, WHISKER_COLOR)):
             if on:
                 self.lines["u_color"].value = color

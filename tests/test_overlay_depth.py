@@ -35,14 +35,14 @@ def line_pixels(renderer, elevation, depth_test=True, samples=1):
     geometry = shading_geometry(mesh, normals, None)
     scene = renderer.scene(geometry)
     lines = program(renderer.ctx, "lines.vert", "lines.frag")
-    segments = mesh.vertices[edge_table(mesh).edge_vertices].reshape(-1, 3).astype("f4")
+    segments = geometry.to_object(mesh.vertices[edge_table(mesh).edge_vertices].reshape(-1, 3)).astype("f4")
     vbo = renderer.ctx.buffer(segments.tobytes())
     vao = renderer.ctx.vertex_array(lines, [(vbo, "3f", "in_position")])
     # seen from below the plane's horizon: elevation 90 looks straight down, small ones graze it
     camera = orbit(geometry.centre, geometry.radius, 20.0, -elevation, SIZE[0] / SIZE[1])
 
     def overlay(cam):
-        lines["u_mvp"].write(gl_bytes(cam.view_projection))
+        lines["u_mvp"].write(gl_bytes(geometry.object_camera(cam).view_projection))
         lines["u_color"].value = LINE
         if not depth_test:
             renderer.ctx.disable(moderngl.DEPTH_TEST)

@@ -269,3 +269,25 @@ def test_bench_render_reports_each_mode_and_paired_ratios():
     lo, hi = r["ratio_quadratic_to_plain_linear_iqr"]
     assert 0 < lo <= r["ratio_quadratic_to_plain_linear"] <= hi
     assert r["rounds"] == 4 and 0.2 < r["coverage"] < 0.8
+
+
+@pytest.mark.parametrize(("scale", "offset"), [(1e100, 0.0), (1e-100, 0.0), (1e-3, 4.5e6), (1.0, -3.1e7)])
+def test_the_image_does_not_depend_on_the_units_or_the_place_of_the_mesh(renderer, scale, offset):
+    """A mesh measured in 1e100 units, or a small part at UTM coordinates (where float32
+    keeps about half a metre), renders as the unit mesh does: the GPU sees object space
+    (centred, scaled by the radius); the position AOV is still the world position."""
+    import trimesh
+
+    sphere = trimesh.creation.icosphere(subdivisions=2)
+    unit_mesh = PolygonMesh.from_faces(sphere.vertices, sphere.faces)
+    moved = PolygonMesh.from_faces(sphere.vertices * scale + offset, sphere.faces)
+    normals = sphere.vertex_normals[sphere.faces.ravel()]
+    a = render(renderer, unit_mesh, normals, "quadratic", size=(96, 96), view=(30, 20))
+    b = render(renderer, moved, normals, "quadratic", size=(96, 96), view=(30, 20))
+    assert (a.coverage > 0).sum() > 2000
+    np.testing.assert_array_equal(a.coverage > 0.5, b.coverage > 0.5)
+    both = (a.coverage == 1) & (b.coverage == 1)
+    assert angle_deg(a.normal[both], b.normal[both]).max() < 0.05
+    np.testing.assert_allclose(b.beauty[both], a.beauty[both], atol=2 / 255)
+    if scale * 1.1 + abs(offset) < 3e38:  # the position AOV is float32
+        np.testing.assert_allclose(b.position[both], a.position[both] * scale + offset, rtol=1e-5, atol=1e-5 * scale)

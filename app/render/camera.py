@@ -41,6 +41,21 @@ class Camera:
     def view_projection(self) -> np.ndarray:
         return self.projection @ self.view
 
+    def in_object_space(self, centre, scale: float) -> Camera:
+        """The same camera for points given as (world - centre) / scale: the same pixels, with
+        every matrix entry of order one whatever the world's units (a mesh in 1e100 units
+        would overflow float32 in the world-space matrices)."""
+        centre = np.asarray(centre, dtype=np.float64)
+        return Camera(
+            eye=(self.eye - centre) / scale,
+            target=(self.target - centre) / scale,
+            up=self.up,
+            fov_y_deg=self.fov_y_deg,
+            aspect=self.aspect,
+            near=self.near / scale,
+            far=self.far / scale,
+        )
+
     def basis(self) -> np.ndarray:
         """(3, 3) rows: the camera's right, up and backward (towards the eye) axes in world space."""
         return self.view[:3, :3]
@@ -69,7 +84,7 @@ def orbit_basis(azimuth_deg: float, elevation_deg: float, up: str = "y") -> np.n
 def framing_distance(radius: float, aspect: float, fov_y_deg: float = FOV_Y_DEG) -> float:
     """The distance at which a sphere of ``radius`` fills the narrower side of the frame."""
     half_narrow = np.arctan(np.tan(np.radians(fov_y_deg) / 2) * min(aspect, 1.0))
-    return max(float(radius), 1e-9) * MARGIN / np.sin(half_narrow)
+    return (float(radius) if radius > 0 else 1.0) * MARGIN / np.sin(half_narrow)
 
 
 def from_basis(target, basis: np.ndarray, distance: float, radius: float, aspect: float,
@@ -77,7 +92,7 @@ def from_basis(target, basis: np.ndarray, distance: float, radius: float, aspect
     """The camera at ``distance`` behind ``target`` along basis[2], up basis[1]; near and far
     planes enclose a sphere of ``radius`` around the target."""
     target = np.asarray(target, dtype=np.float64)
-    radius = max(float(radius), 1e-9)
+    radius = float(radius) if radius > 0 else 1.0
     return Camera(
         eye=target + distance * basis[2],
         target=target,
@@ -100,8 +115,12 @@ def orbit(centre, radius: float, azimuth_deg: float, elevation_deg: float, aspec
 def bounding_sphere(points: np.ndarray) -> tuple[np.ndarray, float]:
     """Centre of the bounding box and the largest distance from it: ((3,), float)."""
     lo, hi = points.min(axis=0), points.max(axis=0)
-    centre = (lo + hi) / 2
-    return centre, float(np.sqrt(((points - centre) ** 2).sum(axis=1).max()))
+    centre = lo / 2 + hi / 2  # (lo + hi) / 2 overflows for coordinates near the float64 limit
+    span = float(np.max(hi / 2 - lo / 2))
+    if not span > 0:
+        return centre, 0.0
+    # distances measured in units of the half span, so that squaring cannot overflow
+    return centre, span * float(np.sqrt((((points - centre) / span) ** 2).sum(axis=1).max()))
 
 
 def look_at(eye, target, up) -> np.ndarray:

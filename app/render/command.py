@@ -180,6 +180,11 @@ def run(args) -> int:
     mesh = load_mesh_reporting(args.mesh)
     normals, signs = mesh_normals(mesh, args.normals, args.weights, args.crease, args.sharp_corners)
     geometry = shading_geometry(mesh, normals, signs)
+    if args.aov == "position" and np.abs(mesh.vertices).max() > np.finfo(np.float32).max:
+        raise PhongError(
+            f"{args.mesh}: coordinates up to {np.abs(mesh.vertices).max():.3g} do not fit the position AOV's "
+            "32-bit floats (at most 3.4e38); scale the mesh first"
+        )
     camera = orbit(geometry.centre, geometry.radius, az, el, size[0] / size[1], zoom=args.zoom, up=args.up)
     frame = renderer.render(renderer.scene(geometry), camera, args.mode, size, rig, samples=args.samples)
     image = {"beauty": frame.beauty, "normal": frame.normal, "position": frame.position}[args.aov]

@@ -9,6 +9,11 @@ Quads are drawn as ``lines_adjacency`` primitives (four corners) so they are sha
 quads. Triangles (and polygons with more corners, fanned) are drawn in pairs where two
 share an edge inside a fan (``app/render/pairs.py``: ``lines_adjacency`` A B C D, edge
 vectors A->B, B->C, C->A, D->B), the rest one by one.
+
+Object space is the mesh's coordinates moved to its bounding sphere's centre and divided
+by its radius (:meth:`ShadingGeometry.to_world` maps it back): float32 on the GPU then keeps
+its precision for a part at UTM coordinates (4.5e6 + millimetres) and its range for one
+measured in 1e100 units, and the edge quadratics do not care (b is scale-invariant).
 """
 
 from __future__ import annotations
@@ -36,7 +41,9 @@ class ShadingGeometry:
     quads : (4 Q, 9) float32, the same for quads, wound alike
     plain : (3 N, 6) float32, every face fanned into triangles, wound alike: position,
         normal (for the baseline pipeline without a geometry shader)
-    centre : (3,), radius : float, the bounding sphere
+    centre : (3,), radius : float, the bounding sphere (world space: the mesh's coordinates)
+
+    Positions (and edge vectors) are in object space: (world - centre) / scale.
     """
 
     triangles: np.ndarray
@@ -45,6 +52,23 @@ class ShadingGeometry:
     plain: np.ndarray
     centre: np.ndarray
     radius: float
+
+    @property
+    def scale(self) -> float:
+        """World units per object-space unit (the radius; 1 for a mesh of one point)."""
+        return self.radius if self.radius > 0 else 1.0
+
+    def object_camera(self, camera):
+        """``camera`` for this geometry's object space (see ``Camera.in_object_space``)."""
+        return camera.in_object_space(self.centre, self.scale)
+
+    def to_object(self, points: np.ndarray) -> np.ndarray:
+        """(N, 3) world points -> object space (float64)."""
+        return (np.asarray(points, dtype=np.float64) - self.centre) / self.scale
+
+    def to_world(self, points: np.ndarray) -> np.ndarray:
+        """(..., 3) object-space points -> world space (float64)."""
+        return np.asarray(points, dtype=np.float64) * self.scale + self.centre
 
 
 def _primitive_vertices(p: np.ndarray, n: np.ndarray, corners: np.ndarray, next_corner=None) -> np.ndarray:
@@ -87,7 +111,11 @@ def shading_geometry(
     if face_sign is None:
         face_sign = np.ones(mesh.n_faces, dtype=np.int8)
     perm = oriented_faces(mesh, face_sign)  # (C,) corners in written order
-    p = mesh.vertices[mesh.corner_vertices]  # (C, 3) per corner
+    used = np.zeros(mesh.n_vertices, dtype=bool)  # vertices no face uses do not count
+    used[mesh.corner_vertices] = True
+    centre, radius = bounding_sphere(mesh.vertices[used])
+    scale = radius if radius > 0 else 1.0
+    p = (mesh.vertices[mesh.corner_vertices] - centre) / scale  # (C, 3) per corner, object space
     sizes = mesh.face_sizes
     tri = _agreeing(fan_triangles(mesh.face_offsets, perm), p, corner_normal)  # (T, 3), every face fanned
     tri_face = np.repeat(np.arange(mesh.n_faces), np.maximum(sizes - 2, 0))
@@ -98,9 +126,6 @@ def shading_geometry(
     plain[..., :3] = p[tri]
     plain[..., 3:] = corner_normal[tri]
     plain = plain.reshape(-1, 6)
-    used = np.zeros(mesh.n_vertices, dtype=bool)  # vertices no face uses do not count
-    used[mesh.corner_vertices] = True
-    centre, radius = bounding_sphere(mesh.vertices[used])
     if pairs:
         paired, as_triangles = pair_triangles(as_triangles, mesh.corner_vertices, corner_normal)
     else:

@@ -27,7 +27,8 @@ class Frame:
 
     beauty : (H, W, 4) float32, sRGB-encoded colour with straight alpha, over the background
     normal : (H, W, 3) float32, world-space unit normal as the mesh orients it, 0 off the mesh
-    position : (H, W, 3) float32, world-space position, 0 off the mesh
+    position : (H, W, 3) float32, world-space position, 0 off the mesh (inf where a coordinate
+        exceeds float32)
     coverage : (H, W) float32, the fraction of each pixel the mesh covers
     """
 
@@ -125,6 +126,10 @@ class Renderer:
         ctx.disable(moderngl.CULL_FACE)
         ctx.provoking_vertex = moderngl.LAST_VERTEX_CONVENTION  # flat mode: phong_tri/pair.geom
         lights = rig.world_directions(camera.basis())
+        # Drawing and shading happen in the geometry's object space (the world moved to the
+        # bounding sphere's centre and scaled by its radius; no rotation, so normals and light
+        # directions are the world's), with the camera moved there too.
+        camera = scene.geometry.object_camera(camera)
         uniforms = {
             "u_mvp": gl_bytes(camera.view_projection),
             "u_model": gl_bytes(np.eye(4)),
@@ -222,7 +227,7 @@ class Renderer:
         """Render offscreen and read the three images back."""
         rig = rig or Rig()
         resolve = self.render_to(scene, camera, mode, size, rig, samples, pipeline)
-        return self._read(resolve, size, rig)
+        return self._read(resolve, size, rig, scene.geometry)
 
     def render_to(self, scene, camera, mode, size, rig, samples=1, pipeline="phong", tag="", overlay=None):
         """Render into the cached offscreen target ``tag`` and resolve it on the GPU; the
@@ -247,7 +252,7 @@ class Renderer:
             self.ctx.copy_framebuffer(dst, src)
         return resolve
 
-    def _read(self, fbo, size, rig: Rig) -> Frame:
+    def _read(self, fbo, size, rig: Rig, geometry: ShadingGeometry) -> Frame:
         w, h = size
         images = []
         for i in range(3):
@@ -265,7 +270,9 @@ class Renderer:
         n = normal[..., :3]
         length = np.linalg.norm(n, axis=2, keepdims=True)
         n = np.divide(n, length, out=np.zeros_like(n), where=length > 0)
-        pos = position[..., :3] * inv
+        world = np.where(covered[..., None], geometry.to_world(position[..., :3] * inv), 0.0)
+        with np.errstate(over="ignore"):  # beyond float32 (a mesh in 1e100 units): inf, as float32 says
+            pos = world.astype(np.float32)
         return Frame(np.concatenate([rgb, alpha[..., None]], axis=2), n, pos, coverage)
 
 
