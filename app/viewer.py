@@ -18,12 +18,13 @@ import numpy as np
 
 from app.errors import PhongError
 from app.render import MODES
+from app.resources import mesh as shipped_mesh
 
 BACKGROUND = (0.11, 0.11, 0.12)
 DIFF_MAX_DEG = 60.0
 WIRE_COLOR = (0.08, 0.08, 0.08)
 WHISKER_COLOR = (0.95, 0.85, 0.2)
-DEFAULT_MESH = Path(__file__).resolve().parent.parent / "meshes" / "plate_a_coarse.obj"
+DEFAULT_MESH = shipped_mesh("plate_a_coarse.obj")
 
 KEYS_HELP = """keys:
   space  toggle linear / quadratic        1-4  flat, gouraud, linear, quadratic

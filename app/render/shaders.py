@@ -14,8 +14,9 @@ import re
 from pathlib import Path
 
 from app.errors import PhongError
+from app.resources import shader_dir
 
-SHADER_DIR = Path(os.environ.get("PHONG_SHADERS", Path(__file__).resolve().parents[2] / "shaders"))
+SHADER_DIR = Path(os.environ.get("PHONG_SHADERS") or shader_dir())
 LINE_BASE = 100000
 _INCLUDE = re.compile(r'^\s*#include\s+"([^"]+)"\s*$')
 # Mesa: "0:12(5): error: ..."; NVIDIA: "0(12) : error C0000: ..."
