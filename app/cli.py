@@ -160,6 +160,9 @@ def build_parser() -> argparse.ArgumentParser:
         description="van Overveld & Wyvill, Phong Normal Interpolation Revisited (1997): "
         "vertex normals for any polygon soup and quadratic normal interpolation.",
     )
+    from app import version
+
+    parser.add_argument("--version", action="version", version=f"%(prog)s {version()}")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     _normals_parser(sub)
     from app import bench
