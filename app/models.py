@@ -161,7 +161,7 @@ def write_models(folder) -> list:
 
 def add_parser(sub) -> None:
     p = sub.add_parser("models", help="write the paper's models (Plates A and B) as OBJ files")
-    p.add_argument("-o", "--output", default="meshes", metavar="DIR", help="folder (default meshes/)")
+    p.add_argument("-o", "--output", default="meshes", metavar="DIR", help="folder (default ./meshes, made if missing)")
     p.set_defaults(run=_run)
 
 
@@ -171,8 +171,9 @@ def _run(args) -> int:
     from app.errors import PhongError
 
     out = Path(args.output)
-    if not out.is_dir():
-        raise PhongError(f"{out}: no such folder")
+    if out.exists() and not out.is_dir():
+        raise PhongError(f"{out}: is a file, expected a folder for the models")
+    out.mkdir(parents=True, exist_ok=True)
     for p in write_models(out):
         print(p)
     return 0
