@@ -22,3 +22,9 @@ def pytest_addoption(parser):
         action="store_true",
         help="rewrite the pixel-diff reference images in tests/references from the current renderer",
     )
+
+
+def pytest_configure(config):
+    config.addinivalue_line(
+        "markers", "wheel: builds the wheel and runs it from a fresh venv, about a minute (-m 'not wheel' skips it)"
+    )
