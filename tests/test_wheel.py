@@ -111,3 +111,22 @@ def test_plates_and_models(installed, renderer):
     assert sorted(p.name for p in (work / "meshes").iterdir()) == sorted(
         f"{p}_{k}.obj" for p in PLATES for k in ("coarse", "dense")
     )
+
+
+@pytest.mark.parametrize(("package_writable", "home_writable", "falls_back"),
+                         [(True, False, False), (False, True, False), (False, False, True)])  # fmt: skip
+def test_numba_cache_falls_back_to_the_temp_dir_only_where_nothing_else_is_writable(
+    monkeypatch, tmp_path, package_writable, home_writable, falls_back
+):
+    import app
+
+    home = tmp_path / "home"
+    home.mkdir()
+    package = os.path.dirname(os.path.abspath(app.__file__))
+    monkeypatch.setenv("HOME", str(home))
+    monkeypatch.setattr(os, "access", lambda p, mode: package_writable if str(p) == package else home_writable)
+    environ = {}
+    folder = app.numba_cache_fallback(environ)
+    assert (folder is not None) == falls_back
+    assert environ.get("NUMBA_CACHE_DIR") == folder
+    assert app.numba_cache_fallback({"NUMBA_CACHE_DIR": "/chosen"}) is None  # the user's choice stands
