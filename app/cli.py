@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 import time
 from pathlib import Path
@@ -68,7 +69,7 @@ def _run_normals(args) -> int:
 
     inputs = [Path(p) for p in args.inputs]
     out = Path(args.output)
-    several = len(inputs) > 1 or out.is_dir()
+    several = len(inputs) > 1 or os.path.isdir(out)  # (os.path: a name too long is not a folder)
     if several:
         if out.exists() and not out.is_dir():
             raise PhongError(f"{out}: is a file; with several inputs -o must be a folder")

@@ -63,7 +63,7 @@ def check_writable(path: str | os.PathLike, what: str = "output") -> Path:
             f"{path}: cannot write the {what}: its name is {name_bytes} bytes, the file system allows "
             f"{_name_max(folder)}"
         )
-    if path.is_dir():
+    if os.path.isdir(path):
         raise PhongError(f"{path}: cannot write the {what}: it is a folder, expected a file name")
     try:  # the one reliable test of "may I create a file here" (root ignores permission bits)
         fd, probe = tempfile.mkstemp(prefix=".phong-probe.", dir=folder)
@@ -77,7 +77,7 @@ def check_writable(path: str | os.PathLike, what: str = "output") -> Path:
 def make_output_folder(path: str | os.PathLike, what: str = "output folder") -> Path:
     """Create ``path`` (and its parents) as a folder, or raise PhongError saying why not."""
     path = Path(path)
-    if path.exists() and not path.is_dir():
+    if os.path.exists(path) and not os.path.isdir(path):
         raise PhongError(f"{path}: cannot use as the {what}: it is a file")
     try:
         path.mkdir(parents=True, exist_ok=True)
@@ -89,7 +89,7 @@ def make_output_folder(path: str | os.PathLike, what: str = "output folder") -> 
 
 def _same(a: Path, b: Path) -> bool:
     try:
-        if a.exists() and b.exists():
+        if os.path.exists(a) and os.path.exists(b):
             return os.path.samefile(a, b)
     except OSError:
         pass

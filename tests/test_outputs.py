@@ -1,0 +1,160 @@
+"""What the README promises about outputs: every output path is checked before the work
+starts (an input, another output of the run, a folder, a place that cannot be written, a
+name too long), written atomically, and on SIGINT or SIGTERM nothing half-written is left."""
+
+import hashlib
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+from cli_helpers import one_line_error, run
+from conftest import REAL_MESHES, ROOT
+
+CUBE = REAL_MESHES / "cube4-shuffled.off"
+UNWRITABLE = "/proc/phong-revisited-test"  # no file can be created under /proc, even by root
+
+
+def digest(path):
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def leftovers(folder):
+    return sorted(p.name for p in folder.iterdir() if p.name.startswith("."))
+
+
+def test_report_that_is_the_input_is_refused_and_the_input_kept(tmp_path):
+    src = tmp_path / "cube.off"
+    src.write_bytes(CUBE.read_bytes())
+    before = digest(src)
+    one_line_error(run("normals", src, "-o", tmp_path / "out.obj", "--report", src), "--report", "input")
+    assert digest(src) == before and not (tmp_path / "out.obj").exists()
+
+
+def test_report_that_is_the_output_mesh_is_refused(tmp_path):
+    out = tmp_path / "out.obj"
+    one_line_error(run("normals", CUBE, "-o", out, "--report", out), "--report", "output mesh")
+    assert not out.exists()
+
+
+def test_output_that_is_the_input_through_another_name_is_refused(tmp_path):
+    src = tmp_path / "cube.obj"
+    run("normals", CUBE, "-o", src)
+    before = digest(src)
+    (tmp_path / "link.obj").symlink_to(src)
+    one_line_error(run("normals", src, "-o", tmp_path / "link.obj"), "input")
+    one_line_error(run("normals", src, "-o", tmp_path / "." / "cube.obj"), "input")
+    assert digest(src) == before
+
+
+def test_two_inputs_with_one_output_name_are_refused(tmp_path):
+    (tmp_path / "a").mkdir()
+    (tmp_path / "b").mkdir()
+    for d in "ab":
+        (tmp_path / d / "cube.off").write_bytes(CUBE.read_bytes())
+    p = run("normals", tmp_path / "a" / "cube.off", tmp_path / "b" / "cube.off", "-o", tmp_path / "out")
+    one_line_error(p, "cube.obj", "also the output mesh")
+    assert not list((tmp_path / "out").iterdir())
+
+
+@pytest.mark.parametrize(
+    "command",
+    [
+        lambda out: ("normals", CUBE, "-o", out / "x.obj"),
+        lambda out: ("normals", CUBE, "-o", "{tmp}/x.obj", "--report", out / "r.json"),
+        lambda out: ("render", CUBE, "-o", out / "x.png", "--size", "32x32"),
+        lambda out: ("plates", "-o", out / "plates"),
+        lambda out: ("models", "-o", out / "models"),
+        lambda out: ("view", CUBE, "--screenshot", out / "x.png"),
+    ],
+    ids=["normals", "report", "render", "plates", "models", "view-screenshot"],
+)
+def test_an_unwritable_place_is_one_line_before_any_work(tmp_path, command):
+    from pathlib import Path
+
+    args = [str(a).replace("{tmp}", str(tmp_path)) for a in command(Path(UNWRITABLE))]
+    t0 = time.perf_counter()
+    p = run(*args)
+    one_line_error(p, UNWRITABLE)
+    assert time.perf_counter() - t0 < 20  # refused up front, not after the plates were rendered
+    assert not list(tmp_path.iterdir())
+
+
+def test_an_image_output_that_is_a_folder_is_refused(tmp_path):
+    (tmp_path / "x.png").mkdir()
+    one_line_error(run("render", CUBE, "-o", tmp_path / "x.png", "--size", "32x32"), "is a folder")
+    # (normals takes an existing folder as the folder to write into, as documented)
+    (tmp_path / "x.obj").mkdir()
+    assert run("normals", CUBE, "-o", tmp_path / "x.obj").returncode == 0
+    assert (tmp_path / "x.obj" / "cube4-shuffled.obj").is_file()
+
+
+def test_plates_into_a_file_is_refused(tmp_path):
+    (tmp_path / "p").write_text("mine")
+    one_line_error(run("plates", "-o", tmp_path / "p"), "is a file")
+    assert (tmp_path / "p").read_text() == "mine"
+
+
+@pytest.mark.parametrize("command", ["normals", "render"])
+def test_a_name_longer_than_the_file_system_allows_is_one_line(tmp_path, command):
+    out = tmp_path / ("n" * 300 + (".obj" if command == "normals" else ".png"))
+    one_line_error(run(command, CUBE, "-o", out), "its name is 304 bytes", "allows 255")
+
+
+@pytest.mark.parametrize("command", ["normals", "render"])
+def test_a_long_but_legal_name_is_written(tmp_path, command):
+    """The temporary file beside it must not be the one whose name is too long."""
+    out = tmp_path / ("n" * 250 + (".obj" if command == "normals" else ".png"))
+    p = run(command, CUBE, "-o", out, *(["--size", "32x32"] if command == "render" else []))
+    assert p.returncode == 0, p.stderr
+    assert out.is_file() and leftovers(tmp_path) == []
+
+
+def test_models_makes_its_folder(tmp_path):
+    p = run("models", "-o", tmp_path / "new" / "models")
+    assert p.returncode == 0, p.stderr
+    assert len(list((tmp_path / "new" / "models").glob("*.obj"))) == 4
+
+
+@pytest.fixture(scope="module")
+def big_obj(tmp_path_factory):
+    """An OBJ large enough (1.3 M faces) that writing its result takes a while."""
+    from app.bench import _write_plain_obj, flipped_sphere
+
+    path = tmp_path_factory.mktemp("big") / "big.obj"
+    v, f, _ = flipped_sphere(8, 0.3)
+    _write_plain_obj(path, v, f)
+    return path
+
+
+@pytest.mark.parametrize(("sig", "status"), [(signal.SIGTERM, 143), (signal.SIGINT, 130)])
+def test_a_signal_while_writing_leaves_no_temporary_file(tmp_path, big_obj, sig, status):
+    """Sent while the output's hidden temporary file exists: the process exits with the
+    signal's status and removes it; the output is not created."""
+    out = tmp_path / "out.obj"
+    proc = subprocess.Popen([sys.executable, "-m", "app", "normals", str(big_obj), "-o", str(out)],
+                            cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)  # fmt: skip
+    deadline = time.monotonic() + 120
+    while not any(p.name.endswith(".tmp") for p in tmp_path.iterdir()):
+        assert proc.poll() is None, f"finished before it could be interrupted: {proc.stderr.read()}"
+        assert time.monotonic() < deadline, "no temporary output appeared"
+        time.sleep(0.002)
+    proc.send_signal(sig)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == status, err
+    assert "Traceback" not in err and len(err.strip().splitlines()) == 1
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_atomic_output_keeps_the_old_file_on_error(tmp_path):
+    from app.meshio.atomic import atomic_output
+
+    target = tmp_path / "t.txt"
+    target.write_text("old")
+    with pytest.raises(ValueError), atomic_output(target, "w") as fh:
+        fh.write("half")
+        raise ValueError("the writer failed")
+    assert target.read_text() == "old" and leftovers(tmp_path) == []
+    assert np.array_equal(sorted(p.name for p in tmp_path.iterdir()), ["t.txt"])
