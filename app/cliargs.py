@@ -21,47 +21,48 @@ def number(text: str) -> float:
     return value
 
 
+def _checked(value, ok: bool, text: str, expected: str):
+    if not ok:
+        raise argparse.ArgumentTypeError(f"{text!r}: expected {expected}")
+    return value
+
+
+def whole(text: str) -> int:
+    """An integer."""
+    try:
+        return int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+
+
 def degrees(text: str) -> float:
     """An angle in degrees in [0, 180] (a crease angle)."""
     value = number(text)
-    if not 0.0 <= value <= 180.0:
-        raise argparse.ArgumentTypeError(f"{text!r} is not an angle in degrees between 0 and 180")
-    return value
+    return _checked(value, 0.0 <= value <= 180.0, text, "an angle in degrees between 0 and 180")
 
 
 def non_negative(text: str) -> float:
     """A finite float >= 0 (a distance)."""
     value = number(text)
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"{text!r} is negative, expected a distance >= 0")
-    return value
+    return _checked(value, value >= 0, text, "a distance >= 0")
 
 
 def positive(text: str) -> float:
     """A finite float > 0 (a factor)."""
     value = number(text)
-    if value <= 0:
-        raise argparse.ArgumentTypeError(f"{text!r} is not positive, expected a number > 0")
-    return value
+    return _checked(value, value > 0, text, "a number > 0")
 
 
 def count(text: str) -> int:
     """An integer >= 1."""
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"{text!r} is less than 1, expected a whole number >= 1")
-    return value
+    value = whole(text)
+    return _checked(value, value >= 1, text, "a whole number >= 1")
 
 
 def fraction(text: str) -> float:
     """A finite float in [0, 1]."""
     value = number(text)
-    if not 0.0 <= value <= 1.0:
-        raise argparse.ArgumentTypeError(f"{text!r} is not between 0 and 1")
-    return value
+    return _checked(value, 0.0 <= value <= 1.0, text, "a number between 0 and 1")
 
 
 #: The finest icosphere the benchmarks make: 20 * 4**9 = 5,242,880 faces.
@@ -70,13 +71,10 @@ MAX_SUBDIVISIONS = 9
 
 def subdivisions(text: str) -> int:
     """An icosphere subdivision level, 0 .. MAX_SUBDIVISIONS."""
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
-    if not 0 <= value <= MAX_SUBDIVISIONS:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a subdivision level between 0 and {MAX_SUBDIVISIONS}")
-    return value
+    value = whole(text)
+    return _checked(
+        value, 0 <= value <= MAX_SUBDIVISIONS, text, f"a subdivision level between 0 and {MAX_SUBDIVISIONS}"
+    )
 
 
 def subdivision_list(text: str) -> list[int]:
