@@ -160,6 +160,46 @@ def test_a_broken_file_shows_the_error_and_keeps_the_mesh(display, tmp_path, hea
     assert mad(shot, headless["quadratic"]) < 0.01
 
 
+def test_every_broken_file_dropped_shows_its_error_and_keeps_the_mesh(display, tmp_path, headless):
+    """The hostile files that used to end the viewer (an empty OBJ, a negative OFF count,
+    a PLY with a list property on its vertices), dropped one after the other."""
+    files = {
+        "empty.obj": b"",
+        "negative.off": b"OFF\n-3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",
+        "listed.ply": b"ply\nformat ascii 1.0\nelement vertex 3\nproperty list uchar float xyz\nelement face 1\n"
+        b"property list uchar int vertex_indices\nend_header\n3 0 0 0\n3 1 0 0\n3 0 1 0\n3 0 1 2\n",
+    }
+    for name, data in files.items():
+        (tmp_path / name).write_bytes(data)
+    keys = " ".join(f"drop:{tmp_path / name}" for name in files)
+    shot, p = view(display, tmp_path, "--mode", "quadratic", "--keys", keys)
+    errors = [ln for ln in p.stderr.splitlines() if ln.startswith("phong-revisited: error:")]
+    assert len(errors) == len(files) and "Traceback" not in p.stderr, p.stderr
+    for line, name in zip(errors, files, strict=True):
+        assert name in line and "keeping" in line
+    assert mad(shot, headless["quadratic"]) < 0.01
+
+
+def test_up_z_turns_the_view_so_z_is_up(display, tmp_path, renderer):
+    """--up z: the viewer's first frame is the headless render with --up z; the mesh's +z
+    points up the screen."""
+    from app.meshio import load_mesh
+    from app.render.camera import orbit
+    from app.render.command import mesh_normals
+    from app.render.geometry import shading_geometry
+
+    mesh = load_mesh(REAL_MESHES / "teapot.stl")
+    n, s = mesh_normals(mesh, None)
+    geometry = shading_geometry(mesh, n, s)
+    camera = orbit(geometry.centre, geometry.radius, *VIEW, SIZE[0] / SIZE[1], up="z")
+    np.testing.assert_allclose(camera.basis()[1] @ [0, 0, 1], np.cos(np.radians(VIEW[1])), atol=1e-12)
+    f = renderer.render(renderer.scene(geometry), camera, "quadratic", SIZE, samples=4)
+    a = f.beauty[..., 3:]
+    expected = f.beauty[..., :3] * a + np.asarray(BACKGROUND) * (1 - a)
+    shot, _ = view(display, tmp_path, "--mode", "quadratic", "--up", "z", mesh=REAL_MESHES / "teapot.stl")
+    assert mad(shot, expected) < 0.01
+
+
 def test_without_a_display_it_says_what_to_do(tmp_path):
     env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
     p = subprocess.run([sys.executable, "-m", "app", "view"], capture_output=True, text=True, env=env, cwd=ROOT,

@@ -32,7 +32,7 @@ def add_parser(sub) -> None:
         "--aov",
         choices=AOVS,
         default="beauty",
-        help="beauty (PNG or EXR, with alpha), or the world-space normal or position (float EXR)",
+        help="beauty (PNG or EXR, with alpha; the default), or the world-space normal or position (float EXR)",
     )
     p.add_argument(
         "--samples", type=count, default=4, help="MSAA samples: 1, 2, 4, ... up to the renderer's limit (default 4)"
@@ -42,7 +42,7 @@ def add_parser(sub) -> None:
         action="append",
         metavar="X,Y,Z:R,G,B",
         help="a directional light in camera space (x right, y up, z to the viewer); up to three, "
-        "replacing the default rig",
+        "replacing the default rig (a warm key light, a cool fill, a green rim)",
     )
     from app.render.lights import Rig
 
