@@ -70,7 +70,8 @@ def render_panels(renderer, coarse, dense, size=SIZE) -> dict:
     g = scenes["coarse"].geometry
     camera = orbit(g.centre, g.radius, *VIEW, size[0] / size[1])
     frames = {
-        panel: renderer.render(scenes[which], camera, mode, size, samples=SAMPLES) for panel, mode, which in PANELS
+        panel: renderer.render(scenes[which], camera, mode, size, samples=SAMPLES, aovs=("beauty",))
+        for panel, mode, which in PANELS
     }
     for s in scenes.values():
         s.release()

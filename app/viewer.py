@@ -26,6 +26,7 @@ BACKGROUND = (0.11, 0.11, 0.12)
 DIFF_MAX_DEG = 60.0
 WIRE_COLOR = (0.08, 0.08, 0.08)
 WHISKER_COLOR = (0.95, 0.85, 0.2)
+VIEWER_AOVS = ("beauty", "normal")  # the composite pass shows the colour or the normals' angle
 DEFAULT_MESH = shipped_mesh("plate_a_coarse.obj")
 
 KEYS_HELP = """keys:
@@ -215,11 +216,11 @@ class Viewer:
         two = self.split or self.diff
         left_mode, right_mode = ("linear", "quadratic") if two else (self.mode, self.mode)
         left = self.renderer.render_to(self.scene, camera, left_mode, size, rig, self.samples, tag="left",
-                                       overlay=overlay)  # fmt: skip
+                                       overlay=overlay, aovs=VIEWER_AOVS)  # fmt: skip
         right = left
         if two:
             right = self.renderer.render_to(self.scene, camera, right_mode, size, rig, self.samples, tag="right",
-                                            overlay=overlay)  # fmt: skip
+                                            overlay=overlay, aovs=VIEWER_AOVS)  # fmt: skip
         if self.display is None or self.display.size != tuple(size):
             self.display = ctx.framebuffer(color_attachments=[ctx.texture(size, 4)])
         self.display.use()

@@ -1,6 +1,6 @@
 #version 330 core
 // Per-fragment shading for one MODE (flat, gouraud, linear, quadratic); QUAD is defined
-// for the quad program. Outputs the colour and the world-space normal and position AOVs.
+// for the quad program. Writes the AOVs its target has (outputs.glsl).
 // Normals and b vectors arrive in world space (see phong.vert and the geometry shaders).
 #include "modes.glsl"
 #include "interpolation.glsl"
@@ -29,9 +29,7 @@ in vec3 f_v1;    // l0 b01 + l2 b12 (phong_tri.geom)
 in vec3 f_v2;    // l0 b20
 #endif
 uniform vec3 u_eye;
-layout(location = 0) out vec4 out_beauty;
-layout(location = 1) out vec4 out_normal;    // world space, unit, oriented like the mesh
-layout(location = 2) out vec4 out_position;  // world space
+#include "outputs.glsl"
 void main() {
 #if MODE != MODE_FLAT && defined(QUAD)
     vec2 uv = clamp(inverse_bilinear(f_plane, vec2(0.0), f_q12.xy, f_q12.zw, f_q3), 0.0, 1.0);
@@ -64,7 +62,5 @@ void main() {
     // back face is the side the normals point away from
     vec3 color = shade(gl_FrontFacing ? n : -n, normalize(u_eye - f_world));
 #endif
-    out_beauty = encode(color);
-    out_normal = vec4(n, 1.0);
-    out_position = vec4(f_world, 1.0);
+    write_outputs(color, n, f_world);
 }

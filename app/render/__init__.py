@@ -2,7 +2,9 @@
 
 The data flows: mesh + corner normals -> :mod:`geometry` (GPU buffers, per-corner
 position, normal and edge vector) -> :mod:`renderer` (programs from ``shaders/``, one
-pass writing beauty, normal and position) -> :mod:`images` (files through OpenImageIO).
+pass writing the AOVs asked for: beauty, normal, position) -> :mod:`images` (files
+through OpenImageIO).
 """
 
 MODES = ("flat", "gouraud", "linear", "quadratic")
+AOVS = ("beauty", "normal", "position")

@@ -8,10 +8,8 @@ import numpy as np
 
 from app.cliargs import add_sharp_corners, count, degrees, positive
 from app.errors import PhongError
-from app.render import MODES
+from app.render import AOVS, MODES
 from app.render.camera import UP_AXES
-
-AOVS = ("beauty", "normal", "position")
 
 
 def add_parser(sub) -> None:
@@ -176,7 +174,7 @@ def run(args) -> int:
     check_outputs([args.mesh], [("output image", out)])
     rig = rig_from_args(args)
     renderer = Renderer()
-    renderer.check_target(size, args.samples)
+    renderer.check_target(size, args.samples, (args.aov,))
     mesh = load_mesh_reporting(args.mesh)
     normals, signs = mesh_normals(mesh, args.normals, args.weights, args.crease, args.sharp_corners)
     geometry = shading_geometry(mesh, normals, signs)
@@ -186,8 +184,9 @@ def run(args) -> int:
             "32-bit floats (at most 3.4e38); scale the mesh first"
         )
     camera = orbit(geometry.centre, geometry.radius, az, el, size[0] / size[1], zoom=args.zoom, up=args.up)
-    frame = renderer.render(renderer.scene(geometry), camera, args.mode, size, rig, samples=args.samples)
-    image = {"beauty": frame.beauty, "normal": frame.normal, "position": frame.position}[args.aov]
+    scene = renderer.scene(geometry)
+    frame = renderer.render(scene, camera, args.mode, size, rig, samples=args.samples, aovs=(args.aov,))
+    image = getattr(frame, args.aov)
     write_image(out, image)
     print(f"{out}: {args.aov}, {args.mode}, {size[0]}x{size[1]}, {mesh.n_faces} faces")
     return 0

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from app.errors import PhongError
-from app.render import MODES
+from app.render import AOVS, MODES
 from app.render.camera import Camera, gl_bytes
 from app.render.geometry import ShadingGeometry
 from app.render.lights import Rig
@@ -23,7 +23,7 @@ PIPELINES = ("phong", "plain")
 
 @dataclass
 class Frame:
-    """Rendered images, top row first.
+    """Rendered images, top row first; an AOV that was not asked for is None.
 
     beauty : (H, W, 4) float32, sRGB-encoded colour with straight alpha, over the background
     normal : (H, W, 3) float32, world-space unit normal as the mesh orients it, 0 off the mesh
@@ -32,9 +32,9 @@ class Frame:
     coverage : (H, W) float32, the fraction of each pixel the mesh covers
     """
 
-    beauty: np.ndarray
-    normal: np.ndarray
-    position: np.ndarray
+    beauty: np.ndarray | None
+    normal: np.ndarray | None
+    position: np.ndarray | None
     coverage: np.ndarray
 
 
@@ -90,14 +90,16 @@ class Renderer:
         self._programs = {}
         self._targets = {}
 
-    def program(self, primitive: str, mode: str):
-        """The program drawing ``primitive`` ("tri", "pair", "quad" or "plain") in ``mode``."""
-        key = (primitive, mode if primitive != "plain" else "linear")
+    def program(self, primitive: str, mode: str, aovs: tuple[str, ...] = AOVS):
+        """The program drawing ``primitive`` ("tri", "pair", "quad" or "plain") in ``mode``,
+        writing ``aovs`` to attachments 0, 1, ... in that order."""
+        key = (primitive, mode if primitive != "plain" else "linear", aovs)
         if key not in self._programs:
+            outputs = {f"OUT_{name.upper()}": str(i) for i, name in enumerate(aovs)}
             if primitive == "plain":
-                prog = program(self.ctx, "plain.vert", "plain.frag")
+                prog = program(self.ctx, "plain.vert", "plain.frag", defines=outputs)
             else:
-                defines = {"MODE": str(MODES.index(mode))}
+                defines = {"MODE": str(MODES.index(mode)), **outputs}
                 if primitive == "quad":
                     defines["QUAD"] = "1"
                 prog = program(self.ctx, "phong.vert", "phong.frag", f"phong_{primitive}.geom", defines=defines)
@@ -108,8 +110,11 @@ class Renderer:
         return Scene(self, geometry)
 
     # ------------------------------------------------------------------ drawing
-    def draw(self, scene: Scene, camera: Camera, mode: str, rig: Rig, pipeline: str = "phong") -> None:
-        """Draw into the bound framebuffer (depth test on, no culling: both sides are lit).
+    def draw(
+        self, scene: Scene, camera: Camera, mode: str, rig: Rig, pipeline: str = "phong", aovs: tuple[str, ...] = AOVS
+    ) -> None:
+        """Draw into the bound framebuffer (depth test on, no culling: both sides are lit),
+        writing ``aovs`` to its attachments 0, 1, ... in that order.
 
         pipeline "phong" draws triangles, triangle pairs and quads through the geometry
         shaders; "plain" draws every face fanned into triangles with the cheapest
@@ -147,7 +152,7 @@ class Renderer:
         for primitive in kinds:
             if primitive not in scene.buffers:
                 continue
-            prog = self.program(primitive, mode)
+            prog = self.program(primitive, mode, aovs)
             set_uniforms(prog, uniforms)
             vao = scene.vertex_array(primitive, prog)
             vao.render(moderngl.LINES_ADJACENCY if primitive in ("pair", "quad") else moderngl.TRIANGLES)
@@ -163,7 +168,7 @@ class Renderer:
             counts.append(counts[-1] * 2)
         return {"max_side": max_side, "samples": counts}
 
-    def check_target(self, size: tuple[int, int], samples: int) -> None:
+    def check_target(self, size: tuple[int, int], samples: int, aovs: tuple[str, ...] = AOVS) -> None:
         """Raise PhongError, before any drawing, for a size or sample count this context
         cannot take, or whose framebuffers and read-back would not fit in memory."""
         limits = self.limits()
@@ -173,7 +178,7 @@ class Renderer:
         w, h = size
         if max(w, h) > limits["max_side"]:
             raise PhongError(f"--size {w}x{h}: this renderer draws at most {limits['max_side']} pixels a side")
-        need = target_bytes(size, samples)
+        need = target_bytes(size, samples, aovs)
         available = available_memory()
         if available is not None and need > 0.8 * available:
             raise PhongError(
@@ -181,30 +186,31 @@ class Renderer:
                 f"read-back; {available / 2**30:.1f} GiB of memory is available: use a smaller size or fewer samples"
             )
 
-    def target(self, size: tuple[int, int], samples: int, tag: str = ""):
+    def target(self, size: tuple[int, int], samples: int, tag: str = "", aovs: tuple[str, ...] = AOVS):
         """(framebuffer to draw in, single-sample framebuffer to read, resolve pairs),
-        cached per size and sample count. With MSAA each attachment is resolved through a
-        pair of one-attachment framebuffers, so the blit is unambiguous. A size or sample
-        count the context cannot take is a PhongError (:meth:`check_target`)."""
+        cached per size, sample count and AOVs: one attachment per AOV, in the format it is
+        kept in (AOV_FORMATS). With MSAA each attachment is resolved through a pair of
+        one-attachment framebuffers, so the blit is unambiguous. A size or sample count the
+        context cannot take is a PhongError (:meth:`check_target`)."""
         import moderngl
 
-        key = (size, samples, tag)
+        key = (size, samples, tag, aovs)
         if key not in self._targets:
-            self.check_target(size, samples)
+            self.check_target(size, samples, aovs)
             try:
-                self._targets[key] = self._new_target(size, samples)
+                self._targets[key] = self._new_target(size, samples, aovs)
             except moderngl.Error as exc:  # GL_OUT_OF_MEMORY and the like
                 w, h = size
                 raise PhongError(f"cannot make a {w}x{h} framebuffer with {samples} samples: {exc}") from None
         return self._targets[key]
 
-    def _new_target(self, size, samples):
+    def _new_target(self, size, samples, aovs):
         ctx = self.ctx
-        textures = [ctx.texture(size, 4, dtype="f4") for _ in range(3)]
+        textures = [ctx.texture(size, 4, dtype=AOV_FORMATS[a]) for a in aovs]
         resolve = ctx.framebuffer(color_attachments=textures, depth_attachment=ctx.depth_renderbuffer(size))
         draw, pairs = resolve, []
         if samples > 1:
-            buffers = [ctx.renderbuffer(size, 4, samples=samples, dtype="f4") for _ in range(3)]
+            buffers = [ctx.renderbuffer(size, 4, samples=samples, dtype=AOV_FORMATS[a]) for a in aovs]
             draw = ctx.framebuffer(
                 color_attachments=buffers, depth_attachment=ctx.depth_renderbuffer(size, samples=samples)
             )
@@ -223,17 +229,20 @@ class Renderer:
         rig: Rig | None = None,
         samples: int = 1,
         pipeline: str = "phong",
+        aovs: tuple[str, ...] = AOVS,
     ) -> Frame:
-        """Render offscreen and read the three images back."""
+        """Render offscreen and read the images of ``aovs`` back (the others are None)."""
         rig = rig or Rig()
-        resolve = self.render_to(scene, camera, mode, size, rig, samples, pipeline)
-        return self._read(resolve, size, rig, scene.geometry)
+        aovs = check_aovs(aovs)
+        resolve = self.render_to(scene, camera, mode, size, rig, samples, pipeline, aovs=aovs)
+        return self._read(resolve, size, rig, scene.geometry, aovs)
 
-    def render_to(self, scene, camera, mode, size, rig, samples=1, pipeline="phong", tag="", overlay=None):
+    def render_to(self, scene, camera, mode, size, rig, samples=1, pipeline="phong", tag="", overlay=None, aovs=AOVS):
         """Render into the cached offscreen target ``tag`` and resolve it on the GPU; the
-        single-sample framebuffer (beauty, premultiplied by coverage; normal; position).
+        single-sample framebuffer with one attachment per AOV in ``aovs`` (beauty
+        premultiplied by coverage; normal; position), in that order.
         ``overlay(camera)``, if given, draws more (the viewer's lines) before the resolve."""
-        draw, resolve, pairs = self.target(tuple(size), samples, tag)
+        draw, resolve, pairs = self.target(tuple(size), samples, tag, aovs)
         draw.use()
         draw.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
         if overlay is not None:
@@ -243,7 +252,7 @@ class Renderer:
             # the surface is seen at a grazing angle.
             self.ctx.polygon_offset = OVERLAY_POLYGON_OFFSET
         try:
-            self.draw(scene, camera, mode, rig, pipeline)
+            self.draw(scene, camera, mode, rig, pipeline, aovs)
         finally:
             self.ctx.polygon_offset = (0.0, 0.0)
         if overlay is not None:
@@ -252,43 +261,59 @@ class Renderer:
             self.ctx.copy_framebuffer(dst, src)
         return resolve
 
-    def _read(self, fbo, size, rig: Rig, geometry: ShadingGeometry) -> Frame:
+    def _read(self, fbo, size, rig: Rig, geometry: ShadingGeometry, aovs: tuple[str, ...]) -> Frame:
         w, h = size
-        images = []
-        for i in range(3):
+        images = {}
+        for i, name in enumerate(aovs):
             data = fbo.read(components=4, attachment=i, dtype="f4")
-            images.append(np.frombuffer(data, dtype=np.float32).reshape(h, w, 4)[::-1])
-        beauty, normal, position = images
-        coverage = beauty[..., 3].copy()
+            images[name] = np.frombuffer(data, dtype=np.float32).reshape(h, w, 4)[::-1]
+        coverage = images[aovs[0]][..., 3].copy()  # every output carries it in its alpha
         covered = coverage > 0
         inv = np.divide(1.0, coverage, out=np.zeros_like(coverage), where=covered)[..., None]
-        rgb = beauty[..., :3] * inv  # un-premultiply the resolved edge pixels
-        bg = np.asarray(rig.background, dtype=np.float32)
-        alpha = coverage + bg[3] * (1 - coverage)
-        mixed = rgb * coverage[..., None] + bg[:3] * bg[3] * (1 - coverage[..., None])
-        rgb = np.divide(mixed, alpha[..., None], out=np.zeros_like(mixed), where=alpha[..., None] > 0)
-        n = normal[..., :3]
-        length = np.linalg.norm(n, axis=2, keepdims=True)
-        n = np.divide(n, length, out=np.zeros_like(n), where=length > 0)
-        world = np.where(covered[..., None], geometry.to_world(position[..., :3] * inv), 0.0)
-        with np.errstate(over="ignore"):  # beyond float32 (a mesh in 1e100 units): inf, as float32 says
-            pos = world.astype(np.float32)
-        return Frame(np.concatenate([rgb, alpha[..., None]], axis=2), n, pos, coverage)
+        frame = Frame(None, None, None, coverage)
+        if "beauty" in images:
+            rgb = images["beauty"][..., :3] * inv  # un-premultiply the resolved edge pixels
+            bg = np.asarray(rig.background, dtype=np.float32)
+            alpha = coverage + bg[3] * (1 - coverage)
+            mixed = rgb * coverage[..., None] + bg[:3] * bg[3] * (1 - coverage[..., None])
+            rgb = np.divide(mixed, alpha[..., None], out=np.zeros_like(mixed), where=alpha[..., None] > 0)
+            frame.beauty = np.concatenate([rgb, alpha[..., None]], axis=2)
+        if "normal" in images:
+            n = images["normal"][..., :3]
+            length = np.linalg.norm(n, axis=2, keepdims=True)
+            frame.normal = np.divide(n, length, out=np.zeros_like(n), where=length > 0)
+        if "position" in images:
+            world = np.where(covered[..., None], geometry.to_world(images["position"][..., :3] * inv), 0.0)
+            with np.errstate(over="ignore"):  # beyond float32 (a mesh in 1e100 units): inf, as float32 says
+                frame.position = world.astype(np.float32)
+        return frame
+
+
+def check_aovs(aovs) -> tuple[str, ...]:
+    """``aovs`` as a tuple of known, distinct AOV names (PhongError otherwise)."""
+    aovs = tuple(aovs)
+    if not aovs or len(set(aovs)) < len(aovs) or any(a not in AOVS for a in aovs):
+        raise PhongError(f"AOVs {', '.join(aovs) or 'none'}: expected one or more of {', '.join(AOVS)}, each once")
+    return aovs
 
 
 #: glPolygonOffset (factor, units) for the surface under overlay lines.
 OVERLAY_POLYGON_OFFSET = (1.0, 2.0)
 
-#: Bytes per pixel: three RGBA float attachments (beauty, normal, position) and a depth
-#: buffer per sample, and what reading them back allocates on the host.
-ATTACHMENT_BYTES = 3 * 16 + 4
-READBACK_BYTES = 256
+#: What each AOV is kept in on the GPU: display-encoded colour needs no more than half
+#: floats (11 bits of mantissa against PNG's 8), normals and positions are float data.
+AOV_FORMATS = {"beauty": "f2", "normal": "f4", "position": "f4"}
+_FORMAT_BYTES = {"f1": 4, "f2": 8, "f4": 16}
+#: Bytes per pixel the read-back allocates per AOV (the image and its temporaries).
+READBACK_BYTES = 96
 
 
-def target_bytes(size: tuple[int, int], samples: int) -> int:
+def target_bytes(size: tuple[int, int], samples: int, aovs: tuple[str, ...] = AOVS) -> int:
     """An upper estimate of the memory one offscreen target and its read-back take."""
-    per_sample = ATTACHMENT_BYTES * (1 + (samples if samples > 1 else 0))
-    return size[0] * size[1] * (per_sample + READBACK_BYTES)
+    colour = sum(_FORMAT_BYTES[AOV_FORMATS[a]] for a in aovs)
+    per_sample = colour + 4  # and a depth buffer
+    stored = per_sample * (1 + (samples if samples > 1 else 0))
+    return size[0] * size[1] * (stored + READBACK_BYTES * len(aovs))
 
 
 def available_memory() -> int | None:
