@@ -95,6 +95,22 @@ def quad_normal(uv: np.ndarray, n: np.ndarray, p: np.ndarray, mode: str = "quadr
     return _unit(out)
 
 
+OCCLUSION_FADE = 0.1  # shaders/phong.frag
+
+
+def occlusion_fallback(field: np.ndarray, linear: np.ndarray, to_eye: np.ndarray, side=1.0) -> np.ndarray:
+    """The renderer's ``--occluded linear`` rule for a curved field that faces away from the
+    viewer (the fold of issue 10; shaders/phong.frag says why): (M, 3) unit normals. field, linear: (M, 3) the
+    curved and the linear normal at M fragments; to_eye (M, 3) towards the eye; side +1
+    where the primitive's front (the side its normals agree with) is seen, -1 where its back
+    is. Facing = side * unit(field) . unit(to_eye); at or below 0 the linear normal, above
+    OCCLUSION_FADE the field, between them the two blended linearly (then normalized)."""
+    f, lin = _unit(np.asarray(field, float)), _unit(np.asarray(linear, float))
+    facing = np.asarray(side, float) * np.einsum("ij,ij->i", f, _unit(np.asarray(to_eye, float)))
+    t = (np.clip(facing, 0.0, OCCLUSION_FADE) / OCCLUSION_FADE)[:, None]
+    return _unit(lin + t * (f - lin))
+
+
 def barycentric(points: np.ndarray, p: np.ndarray) -> np.ndarray:
     """(M, 3) barycentric coordinates of points (M, 3) in the plane of triangle p (3, 3)."""
     e1, e2 = p[1] - p[0], p[2] - p[0]
@@ -125,18 +141,28 @@ def inverse_bilinear(points: np.ndarray, p: np.ndarray) -> np.ndarray:
     k2 = cross2(g, f)
     k1 = cross2(e, f) + cross2(h, g)
     k0 = cross2(h, e)
+
+    def with_u(v):
+        den = e[None, :] + g[None, :] * v[:, None]
+        use_x = np.abs(den[:, 0]) > np.abs(den[:, 1])
+        num = np.where(use_x, h[:, 0] - f[0] * v, h[:, 1] - f[1] * v)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            u = num / np.where(use_x, den[:, 0], den[:, 1])
+        return np.stack([u, v], axis=1)
+
     if abs(k2) < 1e-12 * max(abs(cross2(e, f)), 1e-300):  # a parallelogram: the map is affine
-        v = -k0 / k1
-    else:
-        disc = np.sqrt(np.maximum(k1 * k1 - 4 * k0 * k2, 0.0))
-        v = (-k1 - disc) / (2 * k2)
-        alt = (-k1 + disc) / (2 * k2)
-        v = np.where((v >= -1e-6) & (v <= 1 + 1e-6), v, alt)
-    den = e[None, :] + g[None, :] * v[:, None]
-    use_x = np.abs(den[:, 0]) > np.abs(den[:, 1])
-    num = np.where(use_x, h[:, 0] - f[0] * v, h[:, 1] - f[1] * v)
-    u = num / np.where(use_x, den[:, 0], den[:, 1])
-    return np.stack([u, v], axis=1)
+        return with_u(-k0 / k1)
+    # two roots in v: the point's is the one whose (u, v), not v alone, lies in (or nearest
+    # to) the unit square (shaders/interpolation.glsl says why)
+    disc = np.sqrt(np.maximum(k1 * k1 - 4 * k0 * k2, 0.0))
+    a, b = with_u((-k1 - disc) / (2 * k2)), with_u((-k1 + disc) / (2 * k2))
+    return np.where((_outside_unit(b) < _outside_unit(a))[:, None], b, a)
+
+
+def _outside_unit(uv: np.ndarray) -> np.ndarray:
+    """(M,) how far each (u, v) lies outside the unit square (0 inside; NaN counts as far)."""
+    d = np.maximum(-uv, uv - 1.0).max(axis=1)
+    return np.nan_to_num(np.maximum(d, 0.0), nan=np.inf)
 
 
 def triangle_lattice(k: int) -> np.ndarray:

@@ -32,21 +32,34 @@ vec3 quad_normal(vec2 uv, vec3 n0, vec3 n1, vec3 n2, vec3 n3,
 
 float cross2(vec2 a, vec2 b) { return a.x * b.y - a.y * b.x; }
 
+// (u, v) of h = x - q0 for a given v, from the better-conditioned coordinate.
+vec2 bilinear_u(float v, vec2 h, vec2 e, vec2 f, vec2 g) {
+    vec2 den = e + g * v;
+    float u = abs(den.x) > abs(den.y) ? (h.x - f.x * v) / den.x : (h.y - f.y * v) / den.y;
+    return vec2(u, v);
+}
+
+// How far (u, v) lies outside the unit square (0 inside).
+float outside_unit(vec2 uv) {
+    vec2 d = max(-uv, uv - 1.0);
+    return max(max(d.x, d.y), 0.0);
+}
+
 // Inverse bilinear map of a point x in the plane of quad q0 q1 q2 q3 (2D coordinates).
+// The quadratic in v has two roots; the one whose (u, v), not just v, lies in (or nearest
+// to) the unit square is the point's. (Choosing by v alone took the other root on strongly
+// tapered quads, where both roots' v lie in [0, 1]: on Suzanne, pixels along an edge of a
+// quad got u = 2.3, clamped to the far corner's normal, isolated dots in issue 10.)
 vec2 inverse_bilinear(vec2 x, vec2 q0, vec2 q1, vec2 q2, vec2 q3) {
     vec2 e = q1 - q0, f = q3 - q0, g = q0 - q1 + q2 - q3, h = x - q0;
     float k2 = cross2(g, f);
     float k1 = cross2(e, f) + cross2(h, g);
     float k0 = cross2(h, e);
-    float v;
     if (abs(k2) < 1e-6 * abs(cross2(e, f))) {
-        v = -k0 / k1;  // a parallelogram: the map is affine
-    } else {
-        float disc = sqrt(max(k1 * k1 - 4.0 * k0 * k2, 0.0));
-        v = (-k1 - disc) / (2.0 * k2);
-        if (v < -1e-3 || v > 1.0 + 1e-3) v = (-k1 + disc) / (2.0 * k2);
+        return bilinear_u(-k0 / k1, h, e, f, g);  // a parallelogram: the map is affine
     }
-    vec2 den = e + g * v;
-    float u = abs(den.x) > abs(den.y) ? (h.x - f.x * v) / den.x : (h.y - f.y * v) / den.y;
-    return vec2(u, v);
+    float disc = sqrt(max(k1 * k1 - 4.0 * k0 * k2, 0.0));
+    vec2 a = bilinear_u((-k1 - disc) / (2.0 * k2), h, e, f, g);
+    vec2 b = bilinear_u((-k1 + disc) / (2.0 * k2), h, e, f, g);
+    return outside_unit(b) < outside_unit(a) ? b : a;
 }

@@ -29,6 +29,7 @@ in vec3 f_v1;    // l0 b01 + l2 b12 (phong_tri.geom)
 in vec3 f_v2;    // l0 b20
 #endif
 uniform vec3 u_eye;
+const float OCCLUSION_FADE = 0.1;  // app/interpolation.py OCCLUSION_FADE
 layout(location = 0) out vec4 out_beauty;
 layout(location = 1) out vec4 out_normal;    // world space, unit, oriented like the mesh
 layout(location = 2) out vec4 out_position;  // world space
@@ -46,17 +47,45 @@ void main() {
     vec3 color = f_color;
     vec3 n = normalize(f_normal);
 #elif defined(QUAD)
-  #if MODE == MODE_QUADRATIC
-    vec3 field = quad_normal(uv, f_v[0], f_v[1], f_v[2], f_v[3], f_b[0], f_b[1], f_b[2], f_b[3], true);
-  #else
     vec3 field = quad_normal(uv, f_v[0], f_v[1], f_v[2], f_v[3], vec3(0.0), vec3(0.0), vec3(0.0), vec3(0.0), false);
+  #if MODE == MODE_QUADRATIC
+    vec3 lin = field;
+    field = quad_normal(uv, f_v[0], f_v[1], f_v[2], f_v[3], f_b[0], f_b[1], f_b[2], f_b[3], true);
   #endif
-    vec3 n = normalize(field);
 #else
     vec3 field = f_normal;  // sum l_i n_i, from the rasterizer
   #if MODE == MODE_QUADRATIC
+    vec3 lin = field;
     field -= f_lambda.x * f_v1 + f_lambda.y * f_v2;  // - sum_{i<j} l_i l_j b_ij
   #endif
+#endif
+#if MODE == MODE_QUADRATIC && defined(OCCLUDED_LINEAR)
+    // The fold (issue 10). Where an edge runs steeply out of its end normals' tangent
+    // planes, the edge quadratic reads it as a step (Plate A's zigzag) and tilts the normal
+    // at mid-edge past the facet: by arctan(tan(a) / 2) beyond the chord's normal for
+    // equal end normals and an edge at angle a to their tangent plane. On a narrow wall
+    // seen at a grazing angle the tilted normal faces away from the viewer: inside
+    // Suzanne's eye a 0.026-long edge rises 40 degrees out of its normals' planes, the wall
+    // faces the view at 85 degrees, and its middle pixels show normals 70 degrees from
+    // their neighbours, a dark one-pixel line. The GPU evaluates the formula right there (it
+    // matches app/interpolation.py to 0.01 degrees); the field itself is behind the
+    // silhouette. On the smooth step that the field stands for, that part is the riser,
+    // hidden behind the step's own rim, and what is seen there is the tread beyond, whose
+    // normals are the corner normals. So, with --occluded linear (OCCLUDED_LINEAR), where
+    // the curved field faces away from the viewer on the side of the primitive being seen,
+    // the fragment shows the linear field of the same corners, and between facing 0 and
+    // OCCLUSION_FADE (cosine of the angle to the view) the two are blended: the step's
+    // grazing rim covers far fewer pixels on the smooth surface (its screen footprint
+    // shrinks with the cosine) than on the flat wall, and a hard switch leaves it as a line.
+    // Not the default: it is a deviation from the paper, and measured it removes the fold
+    // (Suzanne, tests/test_fold.py) and helps Plate B (RMSE 0.0237 -> 0.0227) but costs
+    // Plate A (0.035 -> 0.044), whose bulges' undersides are such grazing walls and whose
+    // dense reference is dark there, like the raw field. app/interpolation.py
+    // (occlusion_fallback) is the rule's CPU reference.
+    float facing = (gl_FrontFacing ? 1.0 : -1.0) * dot(normalize(field), normalize(u_eye - f_world));
+    if (facing < OCCLUSION_FADE) field = mix(normalize(lin), normalize(field), max(facing, 0.0) / OCCLUSION_FADE);
+#endif
+#if MODE != MODE_FLAT && MODE != MODE_GOURAUD
     vec3 n = normalize(field);
 #endif
 #if MODE != MODE_GOURAUD

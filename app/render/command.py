@@ -43,6 +43,13 @@ def add_parser(sub) -> None:
     )
     p.add_argument("--samples", type=int, default=4, help="MSAA samples (default 4; 1 disables)")
     p.add_argument(
+        "--occluded",
+        choices=("field", "linear"),
+        default="field",
+        help="where the quadratic normal faces away from the viewer on a visible face: show the field as the "
+        "paper defines it (default) or the linear normal (removes the fold on grazing walls; shaders/phong.frag)",
+    )
+    p.add_argument(
         "--light",
         action="append",
         metavar="X,Y,Z:R,G,B",
@@ -133,7 +140,7 @@ def run(args) -> int:
     rig = rig_from_args(args)
     mesh = load_mesh_reporting(args.mesh)
     normals, signs = mesh_normals(mesh, args.normals, args.weights, args.crease)
-    renderer = Renderer()
+    renderer = Renderer(occluded=args.occluded)
     geometry = shading_geometry(mesh, normals, signs)
     camera = orbit(geometry.centre, geometry.radius, az, el, size[0] / size[1], zoom=args.zoom)
     frame = renderer.render(renderer.scene(geometry), camera, args.mode, size, rig, samples=args.samples)

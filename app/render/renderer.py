@@ -19,6 +19,7 @@ from app.render.lights import Rig
 from app.render.shaders import program, set_uniforms
 
 PIPELINES = ("phong", "plain")
+OCCLUDED = ("field", "linear")  # what a curved mode shows where its field faces away (shaders/phong.frag)
 
 
 @dataclass
@@ -77,10 +78,15 @@ class Renderer:
     """The shading programs on one GL context (the headless one unless given).
 
     Each mode of each primitive kind is its own program (``#define MODE``), compiled on
-    first use, so every mode interpolates only what it needs.
+    first use, so every mode interpolates only what it needs. ``occluded``: what a curved
+    mode shows where its field faces away from the viewer: "field" (the default, the paper's
+    formula as it is) or "linear" (the fold remedy of issue 10); see shaders/phong.frag.
     """
 
-    def __init__(self, ctx=None):
+    def __init__(self, ctx=None, occluded: str = "field"):
+        if occluded not in OCCLUDED:
+            raise PhongError(f"--occluded {occluded!r}: expected one of {', '.join(OCCLUDED)}")
+        self.occluded = occluded
         if ctx is None:
             from app.render.context import gl_context
 
@@ -91,7 +97,7 @@ class Renderer:
 
     def program(self, primitive: str, mode: str):
         """The program drawing ``primitive`` ("tri", "pair", "quad" or "plain") in ``mode``."""
-        key = (primitive, mode if primitive != "plain" else "linear")
+        key = (primitive, mode if primitive != "plain" else "linear", self.occluded)
         if key not in self._programs:
             if primitive == "plain":
                 prog = program(self.ctx, "plain.vert", "plain.frag")
@@ -99,6 +105,8 @@ class Renderer:
                 defines = {"MODE": str(MODES.index(mode))}
                 if primitive == "quad":
                     defines["QUAD"] = "1"
+                if self.occluded == "linear":
+                    defines["OCCLUDED_LINEAR"] = "1"
                 prog = program(self.ctx, "phong.vert", "phong.frag", f"phong_{primitive}.geom", defines=defines)
             self._programs[key] = prog
         return self._programs[key]
