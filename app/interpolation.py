@@ -49,6 +49,10 @@ def _edge_b(n, p, i, j):
     return edge_quadratic(n[..., i, :], n[..., j, :], p[..., j, :] - p[..., i, :])[1][..., None, :]
 
 
+def _pn_b(n, p, i, j):
+    return pn_edge_b(n[..., i, :], n[..., j, :], p[..., j, :] - p[..., i, :])[..., None, :]
+
+
 def triangle_normal(bary: np.ndarray, n: np.ndarray, p: np.ndarray, mode: str = "quadratic") -> np.ndarray:
     """Unit normals at barycentric coordinates bary (S, 3) of triangle(s) with corner
     normals n (..., 3, 3) and positions p (..., 3, 3): (..., S, 3).
@@ -83,14 +87,29 @@ def pn_normal(bary: np.ndarray, n: np.ndarray, p: np.ndarray) -> np.ndarray:
     return _unit(out)
 
 
+def pn_edge_b(n0: np.ndarray, n1: np.ndarray, delta: np.ndarray) -> np.ndarray:
+    """The PN triangles' edge curve in the paper's form: (1-s)^2 n0 + 2 s (1-s) h + s^2 n1 =
+    (1-s) n0 + s n1 - s (1-s) b with b = n0 + n1 - 2 h (h the mid-edge normal of
+    :func:`pn_normal`); shapes (..., 3). The same both ways along the edge."""
+    s = n0 + n1
+    d2 = np.einsum("...i,...i->...", delta, delta)
+    v = np.divide(2.0 * np.einsum("...i,...i->...", delta, s), d2, out=np.zeros_like(d2), where=d2 > 0)
+    return s - 2.0 * _unit(s - v[..., None] * delta)
+
+
 def quad_normal(uv: np.ndarray, n: np.ndarray, p: np.ndarray, mode: str = "quadratic") -> np.ndarray:
     """Unit normals at bilinear parameters uv (S, 2) of quad(s) p0 p1 p2 p3 (p0 at (0, 0),
-    p1 at (1, 0), p2 at (1, 1), p3 at (0, 1)) with corner normals n (..., 4, 3): (..., S, 3)."""
+    p1 at (1, 0), p2 at (1, 1), p3 at (0, 1)) with corner normals n (..., 4, 3): (..., S, 3).
+
+    mode "pn": PN triangles are defined on triangles; on a quad the four PN edge curves
+    (:func:`pn_edge_b`) are blended Coons-style, as "quadratic" blends the paper's, so along
+    every edge a quad shows exactly the PN curve a triangle on that edge shows."""
     u, v = uv[:, :1], uv[:, 1:]
     w = np.concatenate([(1 - u) * (1 - v), u * (1 - v), u * v, (1 - u) * v], axis=1)  # (S, 4)
     out = np.einsum("sk,...kd->...sd", w, n)
-    if mode == "quadratic":
-        b01, b32, b03, b12 = (_edge_b(n, p, i, j) for i, j in ((0, 1), (3, 2), (0, 3), (1, 2)))
+    if mode in ("quadratic", "pn"):
+        edge = _edge_b if mode == "quadratic" else _pn_b
+        b01, b32, b03, b12 = (edge(n, p, i, j) for i, j in ((0, 1), (3, 2), (0, 3), (1, 2)))
         out = out - (u * (1 - u)) * ((1 - v) * b01 + v * b32) - (v * (1 - v)) * ((1 - u) * b03 + u * b12)
     return _unit(out)
 

@@ -26,7 +26,7 @@ WHISKER_COLOR = (0.95, 0.85, 0.2)
 DEFAULT_MESH = Path(__file__).resolve().parent.parent / "meshes" / "plate_a_coarse.obj"
 
 KEYS_HELP = """keys:
-  space  toggle linear / quadratic        1-4  flat, gouraud, linear, quadratic
+  space  toggle linear / quadratic        1-5  flat, gouraud, linear, quadratic, pn
   s      split view: linear | quadratic   (drag the divider)
   d      angle between linear and quadratic normals (colour map, 0 to 60 degrees)
   w      wireframe overlay                n    normal whiskers at the corners
@@ -258,7 +258,7 @@ class Viewer:
         if name == "space":
             self.mode = "quadratic" if self.mode != "quadratic" else "linear"
             self.split = self.diff = False
-        elif name in ("1", "2", "3", "4"):
+        elif name in ("1", "2", "3", "4", "5"):
             self.mode = MODES[int(name) - 1]
             self.split = self.diff = False
         elif name == "s":
@@ -317,14 +317,14 @@ def _key_names():
     import glfw
 
     names = {glfw.KEY_SPACE: "space", glfw.KEY_ESCAPE: "esc"}
-    for ch in "1234sdwnrfpoh":
+    for ch in "12345sdwnrfpoh":
         names[getattr(glfw, f"KEY_{ch.upper()}")] = ch
     return names
 
 
 def parse_keys(text: str) -> list[str]:
     keys = text.split()
-    valid = {"space", "esc", "1", "2", "3", "4", *"sdwnrfpoh"}
+    valid = {"space", "esc", "1", "2", "3", "4", "5", *"sdwnrfpoh"}
     for k in keys:
         if k not in valid and not k.startswith("drop:"):
             raise PhongError(f"--keys: unknown key {k!r}, expected one of {' '.join(sorted(valid))} or drop:PATH")

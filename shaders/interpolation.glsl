@@ -8,6 +8,26 @@ vec3 edge_b(vec3 n0, vec3 n1, vec3 d) {
     return d2 > 0.0 ? (3.0 * dot(n0 + n1, d) / d2) * d : vec3(0.0);
 }
 
+// PN triangles (Vlachos et al. 2001): the mid-edge normal h = unit(n0 + n1 - v d),
+// v = 2 d.(n0 + n1) / d^2, enters the Bezier field sum l_i^2 n_i + 2 sum l_i l_j h_ij,
+// which is sum l_i n_i - sum l_i l_j (n_i + n_j - 2 h_ij): the paper's form with this b.
+vec3 edge_b_pn(vec3 n0, vec3 n1, vec3 d) {
+    float d2 = dot(d, d);
+    vec3 s = n0 + n1;
+    vec3 h = s - (d2 > 0.0 ? 2.0 * dot(d, s) / d2 : 0.0) * d;
+    float len = length(h);
+    return s - (len > 0.0 ? 2.0 / len : 0.0) * h;
+}
+
+// The s^2 bulge of the current MODE's edge curve (MODE_PN: PN triangles; otherwise the paper's).
+vec3 edge_bulge(vec3 n0, vec3 n1, vec3 d) {
+#if defined(MODE) && MODE == MODE_PN
+    return edge_b_pn(n0, n1, d);
+#else
+    return edge_b(n0, n1, d);
+#endif
+}
+
 // Triangle: N(l) = sum l_i n_i - sum_{i<j} l_i l_j b_ij, the unique quadratic field whose
 // restriction to each edge is that edge's quadratic. linear: the first sum only.
 vec3 triangle_normal(vec3 l, vec3 n0, vec3 n1, vec3 n2, vec3 b01, vec3 b12, vec3 b20, bool quadratic) {

@@ -21,9 +21,9 @@ flat in vec3 f_n[4];
 #elif MODE == MODE_GOURAUD
 in vec3 f_color;
 #endif
-#if MODE == MODE_QUADRATIC && defined(QUAD)
+#if CURVED && defined(QUAD)
 flat in vec3 f_b[4];
-#elif MODE == MODE_QUADRATIC
+#elif CURVED
 in vec2 f_lambda;
 in vec3 f_v1;    // l0 b01 + l2 b12 (phong_tri.geom)
 in vec3 f_v2;    // l0 b20
@@ -48,18 +48,18 @@ void main() {
     vec3 n = normalize(f_normal);
 #elif defined(QUAD)
     vec3 field = quad_normal(uv, f_v[0], f_v[1], f_v[2], f_v[3], vec3(0.0), vec3(0.0), vec3(0.0), vec3(0.0), false);
-  #if MODE == MODE_QUADRATIC
+  #if CURVED
     vec3 lin = field;
     field = quad_normal(uv, f_v[0], f_v[1], f_v[2], f_v[3], f_b[0], f_b[1], f_b[2], f_b[3], true);
   #endif
 #else
     vec3 field = f_normal;  // sum l_i n_i, from the rasterizer
-  #if MODE == MODE_QUADRATIC
+  #if CURVED
     vec3 lin = field;
     field -= f_lambda.x * f_v1 + f_lambda.y * f_v2;  // - sum_{i<j} l_i l_j b_ij
   #endif
 #endif
-#if MODE == MODE_QUADRATIC && defined(OCCLUDED_LINEAR)
+#if CURVED && defined(OCCLUDED_LINEAR)
     // The fold (issue 10). Where an edge runs steeply out of its end normals' tangent
     // planes, the edge quadratic reads it as a step (Plate A's zigzag) and tilts the normal
     // at mid-edge past the facet: by arctan(tan(a) / 2) beyond the chord's normal for

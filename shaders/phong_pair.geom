@@ -26,7 +26,7 @@ void put(int i, vec2 lambda, vec3 v1, vec3 v2) {
 #if MODE != MODE_FLAT
     f_normal = n[i];
 #endif
-#if MODE == MODE_QUADRATIC
+#if CURVED
     f_lambda = lambda;
     f_v1 = v1;
     f_v2 = v2;
@@ -45,12 +45,12 @@ void lit(int i, float side) {
 
 void main() {
     for (int i = 0; i < 4; ++i) n[i] = u_normal_matrix * g_normal[i];
-#if MODE == MODE_QUADRATIC
-    vec3 b_ab = u_normal_matrix * edge_b(g_normal[0], g_normal[1], g_edge[0]);
-    vec3 b_bc = u_normal_matrix * edge_b(g_normal[1], g_normal[2], g_edge[1]);
-    vec3 b_ca = u_normal_matrix * edge_b(g_normal[2], g_normal[0], g_edge[2]);
-    vec3 b_db = u_normal_matrix * edge_b(g_normal[3], g_normal[1], g_edge[3]);
-    vec3 b_cd = u_normal_matrix * edge_b(g_normal[2], g_normal[3], -(g_edge[3] + g_edge[1]));
+#if CURVED
+    vec3 b_ab = u_normal_matrix * edge_bulge(g_normal[0], g_normal[1], g_edge[0]);
+    vec3 b_bc = u_normal_matrix * edge_bulge(g_normal[1], g_normal[2], g_edge[1]);
+    vec3 b_ca = u_normal_matrix * edge_bulge(g_normal[2], g_normal[0], g_edge[2]);
+    vec3 b_db = u_normal_matrix * edge_bulge(g_normal[3], g_normal[1], g_edge[3]);
+    vec3 b_cd = u_normal_matrix * edge_bulge(g_normal[2], g_normal[3], -(g_edge[3] + g_edge[1]));
 #endif
 #if MODE == MODE_GOURAUD
     // two separate triangles: a silhouette may run along B C, and the sides differ
@@ -67,7 +67,7 @@ void main() {
     lit(3, s2);
 #else
     vec3 zero = vec3(0.0);
-#if MODE == MODE_QUADRATIC
+#if CURVED
     // triangle A B C: corners 0 1 2; triangle C B D: D is corner 0, B 1, C 2. V1 and V2
     // are 0 at B and V2 at C as well, so the shared corners agree in both triangles.
     put(0, vec2(0.0, 0.0), b_ab, b_ca);

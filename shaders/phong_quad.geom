@@ -25,17 +25,17 @@ flat out vec3 f_v[4];          // gouraud: the lit corners; otherwise the corner
 #if MODE == MODE_GOURAUD
 flat out vec3 f_n[4];          // gouraud: the corner normals, for the normal AOV
 #endif
-#if MODE == MODE_QUADRATIC
+#if CURVED
 flat out vec3 f_b[4];          // b01, b32, b03, b12
 #endif
 void main() {
     vec3 p[4] = vec3[4](g_world[0], g_world[1], g_world[2], g_world[3]);
     vec3 nw[4];
     for (int k = 0; k < 4; ++k) nw[k] = u_normal_matrix * g_normal[k];
-#if MODE == MODE_QUADRATIC
+#if CURVED
     // b01, b32, b03, b12: each edge's b is the same both ways
-    vec3 b[4] = vec3[4](edge_b(g_normal[0], g_normal[1], g_edge[0]), edge_b(g_normal[2], g_normal[3], g_edge[2]),
-                        edge_b(g_normal[3], g_normal[0], g_edge[3]), edge_b(g_normal[1], g_normal[2], g_edge[1]));
+    vec3 b[4] = vec3[4](edge_bulge(g_normal[0], g_normal[1], g_edge[0]), edge_bulge(g_normal[2], g_normal[3], g_edge[2]),
+                        edge_bulge(g_normal[3], g_normal[0], g_edge[3]), edge_bulge(g_normal[1], g_normal[2], g_edge[1]));
     for (int k = 0; k < 4; ++k) b[k] = u_normal_matrix * b[k];
 #endif
     // the host winds every quad to agree with its normals (app/render/geometry.py)
@@ -67,7 +67,7 @@ void main() {
         f_q3 = q[3];
         for (int k = 0; k < 4; ++k) f_v[k] = v[k];
 #endif
-#if MODE == MODE_QUADRATIC
+#if CURVED
         for (int k = 0; k < 4; ++k) f_b[k] = b[k];
 #elif MODE == MODE_GOURAUD
         for (int k = 0; k < 4; ++k) f_n[k] = nw[k];

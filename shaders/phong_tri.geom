@@ -17,7 +17,7 @@ layout(triangles) in;
 layout(triangle_strip, max_vertices = 3) out;
 #include "triangle_io.glsl"
 vec3 n[3];
-#if MODE == MODE_QUADRATIC
+#if CURVED
 vec3 b[3];
 #endif
 
@@ -31,7 +31,7 @@ void emit(int i, vec3 face_or_side) {
 #if MODE == MODE_GOURAUD
     f_color = shade(face_or_side.x * normalize(n[i]), normalize(u_eye - g_world[i]));
 #endif
-#if MODE == MODE_QUADRATIC
+#if CURVED
     f_lambda = vec2(i == 1, i == 2);
     f_v1 = i == 0 ? b[0] : (i == 2 ? b[1] : vec3(0.0));
     f_v2 = i == 0 ? b[2] : vec3(0.0);
@@ -42,8 +42,8 @@ void emit(int i, vec3 face_or_side) {
 
 void main() {
     for (int i = 0; i < 3; ++i) n[i] = u_normal_matrix * g_normal[i];
-#if MODE == MODE_QUADRATIC
-    for (int i = 0; i < 3; ++i) b[i] = u_normal_matrix * edge_b(g_normal[i], g_normal[(i + 1) % 3], g_edge[i]);
+#if CURVED
+    for (int i = 0; i < 3; ++i) b[i] = u_normal_matrix * edge_bulge(g_normal[i], g_normal[(i + 1) % 3], g_edge[i]);
 #endif
 #if MODE == MODE_FLAT
     vec3 extra = normalize(cross(g_world[1] - g_world[0], g_world[2] - g_world[0]));

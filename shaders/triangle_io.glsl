@@ -14,7 +14,7 @@ out vec3 f_normal;             // world space, interpolated linearly by the rast
 #if MODE == MODE_GOURAUD
 out vec3 f_color;
 #endif
-#if MODE == MODE_QUADRATIC
+#if CURVED
 out vec2 f_lambda;             // barycentric coordinates of corners 1 and 2
 out vec3 f_v1;                 // l0 b01 + l2 b12
 out vec3 f_v2;                 // l0 b20

@@ -5,4 +5,4 @@ position, normal and edge vector) -> :mod:`renderer` (programs from ``shaders/``
 pass writing beauty, normal and position) -> :mod:`images` (files through OpenImageIO).
 """
 
-MODES = ("flat", "gouraud", "linear", "quadratic")
+MODES = ("flat", "gouraud", "linear", "quadratic", "pn")  # pn: PN triangles' normal field (peer)
