@@ -169,6 +169,9 @@ def build_parser() -> argparse.ArgumentParser:
     from app import plates
 
     plates.add_parser(sub)
+    from app import fidelity
+
+    fidelity.add_parser(sub)
     from app import models
 
     models.add_parser(sub)

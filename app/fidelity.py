@@ -1,0 +1,388 @@
+"""``phong-revisited fidelity``: shading of decimated meshes against their dense originals.
+
+For each dense mesh and target face count the mesh is decimated by quadric error
+(fast-simplification), so the coarse vertices lie near the dense surface. The coarse
+vertex normals come from two sources:
+
+* ``engine``: the normals engine on the coarse mesh (angle weights), once per ``--crease``;
+* ``dense``: the dense surface's normal at the point of the dense mesh nearest each coarse
+  vertex (the dense engine normals interpolated barycentrically in the nearest triangle).
+
+Each is shaded flat, linear, quadratic (the paper) and pn (PN triangles). The metric:
+the coarse and the dense mesh rendered from K views spread over the sphere with one
+camera per view (framed on the dense mesh's bounds), normal AOV (world space, float,
+one sample), and over the pixels both cover, the angle between the two normals: mean and
+95th percentile, over all views' pixels together. The dense mesh is shaded linearly.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import sys
+import time
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+
+from app.errors import PhongError
+from app.mesh import PolygonMesh
+
+METHODS = ("flat", "linear", "quadratic", "pn")
+DEFAULT_FACES = (1000, 4000)
+DEFAULT_SIZE = (480, 360)
+CANDIDATES = 16  # nearest dense triangles (by centroid) tried for each closest-point query
+
+
+@dataclass
+class Row:
+    faces: int
+    normals: str  # "engine" or "dense"
+    crease: float | None
+    method: str
+    mean_deg: float
+    p95_deg: float
+    pixels: int
+
+
+# ------------------------------------------------------------------ parsing
+def parse_faces(text: str) -> list[int]:
+    try:
+        faces = [int(t) for t in text.split(",") if t.strip()]
+    except ValueError:
+        raise PhongError(f"--faces {text!r}: expected face counts, e.g. 1000,4000") from None
+    if not faces or min(faces) < 1:
+        raise PhongError(f"--faces {text!r}: expected face counts of at least 1")
+    return faces
+
+
+def parse_creases(text: str) -> list[float | None]:
+    out: list[float | None] = []
+    for t in text.split(","):
+        t = t.strip().lower()
+        if t == "none":
+            out.append(None)
+            continue
+        try:
+            v = float(t)
+        except ValueError:
+            raise PhongError(f"--crease {text!r}: expected angles in degrees or none, e.g. none,40") from None
+        if not (0 < v <= 180):
+            raise PhongError(f"--crease {text!r}: expected angles in (0, 180] degrees or none")
+        out.append(v)
+    return out
+
+
+# ------------------------------------------------------------------ geometry
+def triangles_of(mesh: PolygonMesh) -> np.ndarray:
+    """(T, 3) vertex ids, every polygon fanned."""
+    from app.meshio import fan_triangles
+
+    return mesh.corner_vertices[fan_triangles(mesh.face_offsets, np.arange(mesh.n_corners))]
+
+
+def decimate(mesh: PolygonMesh, faces: int) -> PolygonMesh:
+    """Quadric-error decimation (fast-simplification) to about ``faces`` triangles."""
+    import fast_simplification
+
+    tri = triangles_of(mesh)
+    if len(tri) < faces:
+        raise PhongError(f"{mesh.source}: has {len(tri)} triangles, fewer than the target --faces {faces}")
+    if len(tri) == faces:
+        return PolygonMesh.from_faces(mesh.vertices, tri)
+    v, f = fast_simplification.simplify(mesh.vertices.astype(np.float64), tri.astype(np.int64), target_count=faces)
+    return PolygonMesh.from_faces(np.asarray(v, dtype=np.float64), np.asarray(f, dtype=np.int64))
+
+
+def closest_on_triangles(x: np.ndarray, a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
+    """(..., 3) barycentric coordinates of the point of each triangle (a, b, c) closest to x,
+    all (..., 3) (Ericson, Real-Time Collision Detection 5.1.5, vectorized by regions)."""
+    ab, ac, ap = b - a, c - a, x - a
+    d1, d2 = _dot(ab, ap), _dot(ac, ap)
+    bp = x - b
+    d3, d4 = _dot(ab, bp), _dot(ac, bp)
+    cp = x - c
+    d5, d6 = _dot(ab, cp), _dot(ac, cp)
+    va, vb, vc = d3 * d6 - d5 * d4, d5 * d2 - d1 * d6, d1 * d4 - d3 * d2
+    with np.errstate(divide="ignore", invalid="ignore"):
+        denom = va + vb + vc
+        v_in, w_in = vb / denom, vc / denom
+        t_ab = d1 / (d1 - d3)
+        t_ac = d2 / (d2 - d6)
+        t_bc = (d4 - d3) / ((d4 - d3) + (d5 - d6))
+    out = np.stack([1 - v_in - w_in, v_in, w_in], axis=-1)
+    z, o = np.zeros_like(d1), np.ones_like(d1)
+    regions = [  # later entries win: from the interior outwards, as the tests are ordered
+        ((va <= 0) & (d4 - d3 >= 0) & (d5 - d6 >= 0), np.stack([z, 1 - t_bc, t_bc], axis=-1)),
+        ((vb <= 0) & (d2 >= 0) & (d6 <= 0), np.stack([1 - t_ac, z, t_ac], axis=-1)),
+        ((vc <= 0) & (d1 >= 0) & (d3 <= 0), np.stack([1 - t_ab, t_ab, z], axis=-1)),
+        ((d6 >= 0) & (d5 <= d6), np.stack([z, z, o], axis=-1)),
+        ((d3 >= 0) & (d4 <= d3), np.stack([z, o, z], axis=-1)),
+        ((d1 <= 0) & (d2 <= 0), np.stack([o, z, z], axis=-1)),
+    ]
+    for mask, value in regions:
+        out = np.where(mask[..., None], value, out)
+    return np.nan_to_num(out, nan=1.0 / 3.0)
+
+
+def _dot(a, b):
+    return np.einsum("...i,...i->...", a, b)
+
+
+def dense_normals_at(points: np.ndarray, dense: PolygonMesh, dense_corner_normal: np.ndarray) -> np.ndarray:
+    """(M, 3) unit normals of the dense surface at the points nearest ``points`` (M, 3): the
+    dense corner normals interpolated barycentrically at the closest point of the nearest
+    triangle (found among the CANDIDATES triangles with the nearest centroids)."""
+    from scipy.spatial import cKDTree
+
+    from app.meshio import fan_triangles
+
+    tri_corners = fan_triangles(dense.face_offsets, np.arange(dense.n_corners))  # (T, 3) corner ids
+    p = dense.vertices[dense.corner_vertices[tri_corners]]  # (T, 3, 3)
+    k = min(CANDIDATES, len(tri_corners))
+    _, cand = cKDTree(p.mean(axis=1)).query(points, k=k)
+    cand = cand.reshape(len(points), k)
+    a, b, c = (p[cand, i] for i in range(3))  # (M, k, 3)
+    x = np.broadcast_to(points[:, None, :], a.shape)
+    lam = closest_on_triangles(x, a, b, c)
+    q = lam[..., :1] * a + lam[..., 1:2] * b + lam[..., 2:] * c
+    best = np.argmin(((q - x) ** 2).sum(axis=-1), axis=1)
+    rows = np.arange(len(points))
+    t, lam = cand[rows, best], lam[rows, best]
+    n = np.einsum("mk,mkd->md", lam, dense_corner_normal[tri_corners[t]])
+    length = np.linalg.norm(n, axis=1, keepdims=True)
+    return np.divide(n, length, out=np.zeros_like(n), where=length > 0)
+
+
+def view_directions(k: int) -> list[tuple[float, float]]:
+    """K (azimuth, elevation) pairs in degrees, spread over the sphere (a Fibonacci lattice)."""
+    i = np.arange(k) + 0.5
+    y = 1 - 2 * i / k
+    phi = np.pi * (3 - np.sqrt(5)) * i
+    r = np.sqrt(1 - y * y)
+    x, z = r * np.cos(phi), r * np.sin(phi)
+    return [(float(np.degrees(np.arctan2(xx, zz))), float(np.degrees(np.arcsin(yy)))) for xx, yy, zz in zip(x, y, z)]
+
+
+# ------------------------------------------------------------------ the measurement
+class Measure:
+    """One renderer and the dense mesh's reference frames for a set of cameras."""
+
+    def __init__(self, renderer, dense: PolygonMesh, views: int, size: tuple[int, int]):
+        from app.normals import compute_normals
+        from app.render.camera import bounding_sphere, orbit
+        from app.render.geometry import shading_geometry
+
+        self.renderer, self.size = renderer, size
+        self.dense = dense
+        r = compute_normals(dense)
+        self.dense_corner_normal = r.corner_normal
+        used = np.zeros(dense.n_vertices, dtype=bool)
+        used[dense.corner_vertices] = True
+        centre, radius = bounding_sphere(dense.vertices[used])
+        self.cameras = [orbit(centre, radius, az, el, size[0] / size[1]) for az, el in view_directions(views)]
+        scene = renderer.scene(shading_geometry(dense, r.corner_normal, r.face_sign))
+        try:
+            self.reference = [self._frame(scene, cam, "linear") for cam in self.cameras]
+        finally:
+            scene.release()
+
+    def _frame(self, scene, camera, mode):
+        f = self.renderer.render(scene, camera, mode, self.size, samples=1)
+        return f.normal.astype(np.float64), f.coverage == 1.0
+
+    def errors(self, mesh: PolygonMesh, corner_normal, face_sign, methods=METHODS) -> dict[str, tuple]:
+        """{method: (mean_deg, p95_deg, pixels)} of the coarse mesh against the dense one."""
+        from app.render.geometry import shading_geometry
+
+        scene = self.renderer.scene(shading_geometry(mesh, corner_normal, face_sign))
+        out = {}
+        try:
+            for method in methods:
+                angles = []
+                for cam, (ref, ref_on) in zip(self.cameras, self.reference):
+                    n, on = self._frame(scene, cam, method)
+                    both = on & ref_on
+                    cos = np.clip(np.einsum("ij,ij->i", n[both], ref[both]), -1.0, 1.0)
+                    angles.append(np.degrees(np.arccos(cos)))
+                a = np.concatenate(angles)
+                if len(a) == 0:
+                    raise PhongError(f"{self.dense.source}: no pixel covered by both meshes in any view")
+                out[method] = (float(a.mean()), float(np.percentile(a, 95)), len(a))
+        finally:
+            scene.release()
+        return out
+
+
+def measure_mesh(renderer, dense: PolygonMesh, faces, views, size, creases, methods=METHODS,
+                 progress=None) -> list[Row]:  # fmt: skip
+    """The rows of one dense mesh: every face count, normal source and method."""
+    from app.normals import compute_normals
+
+    m = Measure(renderer, dense, views, size)
+    rows = []
+    for target in faces:
+        coarse = decimate(dense, target)
+        sources = []
+        for crease in creases:
+            r = compute_normals(coarse, "angle", crease)
+            sources.append(("engine", crease, r.corner_normal, r.face_sign))
+        r = compute_normals(coarse, "angle", None)
+        n = dense_normals_at(coarse.vertices, dense, m.dense_corner_normal)[coarse.corner_vertices]
+        sources.append(("dense", None, n, r.face_sign))
+        for name, crease, normals, signs in sources:
+            for method, (mean, p95, px) in m.errors(coarse, normals, signs, methods).items():
+                rows.append(Row(coarse.n_faces, name, crease, method, mean, p95, px))
+            if progress is not None:
+                progress.update(1)
+    return rows
+
+
+# ------------------------------------------------------------------ output
+def markdown(results: list[dict]) -> str:
+    lines = ["# Fidelity: decimated meshes against their dense originals", ""]
+    lines.append(
+        "Angle in degrees between the coarse and the dense mesh's normal AOVs over the pixels both "
+        "cover (mean / 95th percentile), all views together."
+    )
+    for res in results:
+        lines += ["", f"## {Path(res['file']).name} ({res['dense_faces']:,} faces)", ""]
+        lines.append("| faces | normals | crease | " + " | ".join(METHODS) + " | pixels |")
+        lines.append("|---:|---|---:|" + "---:|" * len(METHODS) + "---:|")
+        groups: dict = {}
+        for r in res["rows"]:
+            groups.setdefault((r["faces"], r["normals"], r["crease"]), {})[r["method"]] = r
+        for (faces, normals, crease), by in groups.items():
+            best = min(by[m]["mean_deg"] for m in by)
+            cells = []
+            for m in METHODS:
+                if m not in by:
+                    cells.append("")
+                    continue
+                text = f"{by[m]['mean_deg']:.2f} / {by[m]['p95_deg']:.1f}"
+                cells.append(f"**{text}**" if by[m]["mean_deg"] == best else text)
+            crease_text = "none" if crease is None else f"{crease:g}"
+            pixels = next(iter(by.values()))["pixels"]
+            lines.append(f"| {faces:,} | {normals} | {crease_text} | " + " | ".join(cells) + f" | {pixels:,} |")
+    return "\n".join(lines) + "\n"
+
+
+def write_outputs(out: Path, results: list[dict]) -> None:
+    from app.meshio.atomic import atomic_output
+
+    out.mkdir(parents=True, exist_ok=True)
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(["file", "dense_faces", "faces", "normals", "crease", "method", "mean_deg", "p95_deg", "pixels"])
+    for res in results:
+        for r in res["rows"]:
+            crease = "" if r["crease"] is None else f"{r['crease']:g}"
+            w.writerow([Path(res["file"]).name, res["dense_faces"], r["faces"], r["normals"], crease, r["method"],
+                        f"{r['mean_deg']:.4f}", f"{r['p95_deg']:.4f}", r["pixels"]])  # fmt: skip
+    with atomic_output(out / "fidelity.csv", "w") as fh:
+        fh.write(buf.getvalue())
+    with atomic_output(out / "fidelity.md", "w") as fh:
+        fh.write(markdown(results))
+    plot(out / "fidelity.png", results)
+
+
+def plot(path: Path, results: list[dict]) -> None:
+    """Mean error against faces, log-log, one panel per mesh, one line per method and source."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from app.meshio.atomic import atomic_output
+
+    colors = {"flat": "0.5", "linear": "tab:blue", "quadratic": "tab:red", "pn": "tab:green"}
+    styles = {"dense": "-", "engine": "--", "engine 40": ":"}
+    fig, axes = plt.subplots(1, len(results), figsize=(4.2 * len(results), 3.6), squeeze=False)
+    for ax, res in zip(axes[0], results):
+        lines: dict = {}
+        for r in res["rows"]:
+            source = r["normals"] if r["crease"] is None else f"{r['normals']} {r['crease']:g}"
+            lines.setdefault((r["method"], source), []).append((r["faces"], r["mean_deg"]))
+        for (method, source), pts in sorted(lines.items()):
+            pts.sort()
+            ax.plot(*zip(*pts), styles.get(source, "-."), marker="o", ms=3, color=colors[method],
+                    label=f"{method}, {source} normals")  # fmt: skip
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("faces of the decimated mesh")
+        ax.set_ylabel("mean angle to the dense normals (degrees)")
+        ax.set_title(f"{Path(res['file']).name} ({res['dense_faces']:,} faces)", fontsize=9)
+        ax.grid(True, which="both", alpha=0.3)
+    axes[0][-1].legend(fontsize=6, loc="upper right")
+    fig.tight_layout()
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=110)
+    plt.close(fig)
+    with atomic_output(path, "wb") as fh:
+        fh.write(buf.getvalue())
+
+
+# ------------------------------------------------------------------ the command
+def add_parser(sub) -> None:
+    p = sub.add_parser(
+        "fidelity",
+        help="decimate dense meshes and measure each shading method's normals against the dense ones",
+        description=__doc__.split("\n\n")[0].split(": ", 1)[1],
+    )
+    p.add_argument("dense", nargs="+", metavar="DENSE", help="dense meshes (OBJ, OFF, PLY, STL)")
+    p.add_argument("--faces", default=",".join(map(str, DEFAULT_FACES)), help="target face counts (default 1000,4000)")
+    p.add_argument("--views", type=int, default=6, help="views spread over the sphere (default 6)")
+    p.add_argument("--size", default=f"{DEFAULT_SIZE[0]}x{DEFAULT_SIZE[1]}", metavar="WxH", help="image size")
+    p.add_argument("--crease", default="none,40", metavar="DEG,...", help="engine rows per crease angle (none,40)")
+    p.add_argument("-o", "--output", metavar="DIR", help="also write fidelity.md, fidelity.csv and fidelity.png")
+    p.add_argument("--json", action="store_true", help="print the results as JSON")
+    p.set_defaults(run=run)
+
+
+def fidelity(paths, faces, views, size, creases, renderer=None, progress=None) -> list[dict]:
+    from app.meshio import load_mesh_reporting
+    from app.render.renderer import Renderer
+
+    if views < 1:
+        raise PhongError(f"--views {views}: expected at least 1")
+    meshes = [load_mesh_reporting(p) for p in paths]  # every file read before any work
+    for mesh in meshes:
+        n_tri = int(np.maximum(mesh.face_sizes - 2, 0).sum())
+        for target in faces:
+            if n_tri < target:
+                raise PhongError(f"{mesh.source}: has {n_tri} triangles, fewer than the target --faces {target}")
+    renderer = renderer or Renderer()
+    results = []
+    for path, mesh in zip(paths, meshes):
+        rows = measure_mesh(renderer, mesh, faces, views, size, creases, progress=progress)
+        results.append({"file": str(path), "dense_faces": mesh.n_faces, "rows": [asdict(r) for r in rows]})
+    return results
+
+
+def run(args) -> int:
+    from tqdm import tqdm
+
+    from app.render.command import parse_size
+
+    t0 = time.perf_counter()
+    faces = parse_faces(args.faces)
+    creases = parse_creases(args.crease)
+    size = parse_size(args.size)
+    out = Path(args.output) if args.output else None
+    if out is not None and out.exists() and not out.is_dir():
+        raise PhongError(f"{out}: is a file, expected a folder")
+    bar = tqdm(total=len(args.dense) * len(faces) * (len(creases) + 1), unit="row", file=sys.stderr,
+               disable=None, desc="fidelity")  # fmt: skip
+    results = fidelity(args.dense, faces, args.views, size, creases, progress=bar)
+    bar.close()
+    if out is not None:
+        write_outputs(out, results)
+    if args.json:
+        json.dump({"meshes": results}, sys.stdout, indent=1)
+        sys.stdout.write("\n")
+    else:
+        sys.stdout.write(markdown(results))
+    print(f"fidelity: {len(results)} meshes in {time.perf_counter() - t0:.1f} s", file=sys.stderr)
+    return 0
