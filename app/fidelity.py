@@ -386,3 +386,72 @@ def run(args) -> int:
         sys.stdout.write(markdown(results))
     print(f"fidelity: {len(results)} meshes in {time.perf_counter() - t0:.1f} s", file=sys.stderr)
     return 0
+
+
+# ------------------------------------------------------------------ Plate C
+PLATE_C_MESH = Path(__file__).resolve().parent.parent / "meshes" / "dense" / "stanford-bunny.obj"
+PLATE_C_FRACTION = 0.02
+PLATE_C_PANELS = (("flat", "flat", "coarse"), ("linear", "linear", "coarse"), ("quadratic", "quadratic", "coarse"),
+                  ("dense", "linear", "dense"))  # fmt: skip
+PLATE_C_LABELS = {
+    "flat": "flat",
+    "linear": "linear interpolation (Phong)",
+    "quadratic": "quadratic interpolation",
+    "dense": "dense scan, linear",
+}
+PLATE_C_VIEW = (30.0, 15.0)
+
+
+def plate_c_panels(renderer, size, samples=4) -> tuple[dict, PolygonMesh, PolygonMesh]:
+    """The bunny at PLATE_C_FRACTION of its faces (engine normals, angle weights) in flat,
+    linear and quadratic, and the dense scan shaded linearly: {panel: Frame}, one camera
+    framing the dense scan."""
+    from app.meshio import load_mesh
+    from app.normals import compute_normals
+    from app.render.camera import orbit
+    from app.render.geometry import shading_geometry
+
+    dense = load_mesh(PLATE_C_MESH)
+    coarse = decimate(dense, round(PLATE_C_FRACTION * dense.n_faces))
+    scenes = {}
+    for name, mesh in (("coarse", coarse), ("dense", dense)):
+        r = compute_normals(mesh)
+        scenes[name] = renderer.scene(shading_geometry(mesh, r.corner_normal, r.face_sign))
+    g = scenes["dense"].geometry
+    camera = orbit(g.centre, g.radius, *PLATE_C_VIEW, size[0] / size[1])
+    try:
+        frames = {p: renderer.render(scenes[w], camera, m, size, samples=samples) for p, m, w in PLATE_C_PANELS}
+    finally:
+        for s in scenes.values():
+            s.release()
+    return frames, coarse, dense
+
+
+def render_plate_c(renderer, size, out: Path) -> dict:
+    """Write plate_c.png and its panels; the RMSE of each coarse panel against the dense one."""
+    from app.figures import plate_grid
+    from app.plates import rmse
+    from app.render.images import write_image
+
+    frames, coarse, dense = plate_c_panels(renderer, size)
+    for panel, frame in frames.items():
+        write_image(out / f"plate_c_{panel}.png", frame.beauty)
+    title = f"Plate C: a decimated scan (Stanford bunny, {coarse.n_faces:,} of {dense.n_faces:,} faces)"
+    plate_grid(out / "plate_c.png", title, [(PLATE_C_LABELS[p], frames[p].beauty) for p, _, _ in PLATE_C_PANELS])
+    mask = np.logical_and.reduce([f.coverage == 1 for f in frames.values()])
+    summary = {
+        f"rmse_{p}": rmse(frames[p].beauty, frames["dense"].beauty, mask) for p in ("flat", "linear", "quadratic")
+    }
+    summary.update(pixels=int(mask.sum()), coarse_faces=coarse.n_faces, dense_faces=dense.n_faces)
+    return summary
+
+
+def plates_table(renderer, out: Path, progress=None) -> list[dict]:
+    """fidelity.md (.csv, .png) of the three shared dense meshes at the default face counts."""
+    folder = PLATE_C_MESH.parent
+    paths = [folder / n for n in ("stanford-bunny.obj", "rocker-arm.obj", "homer.obj")]
+    results = fidelity(paths, list(DEFAULT_FACES), 6, DEFAULT_SIZE, [None, 40.0], renderer=renderer, progress=progress)
+    for r in results:
+        r["file"] = Path(r["file"]).name  # no machine's paths in the committed files
+    write_outputs(out, results)
+    return results

@@ -131,13 +131,18 @@ def run(args) -> int:
         raise PhongError(f"{out}: is a file, expected a folder for the plates")
     out.mkdir(parents=True, exist_ok=True)
     surfaces = all_surfaces()
-    bar = tqdm(total=3 + 4 * len(surfaces), unit="step", file=sys.stderr, disable=None, desc="plates")
+    bar = tqdm(total=3 + 4 * len(surfaces) + 1 + 3 * 2 * 3, unit="step", file=sys.stderr, disable=None, desc="plates")
     renderer = Renderer()
     summary = {}
     for name, build in (("plate_a", plate_a), ("plate_b", plate_b)):
         coarse, dense = build()
         summary[name] = render_plate(renderer, name, coarse, dense, size, out)
         bar.update(1)
+    from app.fidelity import plates_table, render_plate_c
+
+    summary["plate_c"] = render_plate_c(renderer, size, out)
+    bar.update(1)
+    plates_table(renderer, out, progress=bar)
     figure4(out / "fig4.png")
     bar.update(1)
     rows = error_table(surfaces, progress=bar)
