@@ -49,6 +49,10 @@ def _edge_b(n, p, i, j):
     return edge_quadratic(n[..., i, :], n[..., j, :], p[..., j, :] - p[..., i, :])[1][..., None, :]
 
 
+def _pn_b(n, p, i, j):
+    return pn_edge_b(n[..., i, :], n[..., j, :], p[..., j, :] - p[..., i, :])[..., None, :]
+
+
 def triangle_normal(bary: np.ndarray, n: np.ndarray, p: np.ndarray, mode: str = "quadratic") -> np.ndarray:
     """Unit normals at barycentric coordinates bary (S, 3) of triangle(s) with corner
     normals n (..., 3, 3) and positions p (..., 3, 3): (..., S, 3).
@@ -83,16 +87,47 @@ def pn_normal(bary: np.ndarray, n: np.ndarray, p: np.ndarray) -> np.ndarray:
     return _unit(out)
 
 
+def pn_edge_b(n0: np.ndarray, n1: np.ndarray, delta: np.ndarray) -> np.ndarray:
+    """The PN triangles' edge curve in the paper's form: (1-s)^2 n0 + 2 s (1-s) h + s^2 n1 =
+    (1-s) n0 + s n1 - s (1-s) b with b = n0 + n1 - 2 h (h the mid-edge normal of
+    :func:`pn_normal`); shapes (..., 3). The same both ways along the edge."""
+    s = n0 + n1
+    d2 = np.einsum("...i,...i->...", delta, delta)
+    v = np.divide(2.0 * np.einsum("...i,...i->...", delta, s), d2, out=np.zeros_like(d2), where=d2 > 0)
+    return s - 2.0 * _unit(s - v[..., None] * delta)
+
+
 def quad_normal(uv: np.ndarray, n: np.ndarray, p: np.ndarray, mode: str = "quadratic") -> np.ndarray:
     """Unit normals at bilinear parameters uv (S, 2) of quad(s) p0 p1 p2 p3 (p0 at (0, 0),
-    p1 at (1, 0), p2 at (1, 1), p3 at (0, 1)) with corner normals n (..., 4, 3): (..., S, 3)."""
+    p1 at (1, 0), p2 at (1, 1), p3 at (0, 1)) with corner normals n (..., 4, 3): (..., S, 3).
+
+    mode "pn": PN triangles are defined on triangles; on a quad the four PN edge curves
+    (:func:`pn_edge_b`) are blended Coons-style, as "quadratic" blends the paper's, so along
+    every edge a quad shows exactly the PN curve a triangle on that edge shows."""
     u, v = uv[:, :1], uv[:, 1:]
     w = np.concatenate([(1 - u) * (1 - v), u * (1 - v), u * v, (1 - u) * v], axis=1)  # (S, 4)
     out = np.einsum("sk,...kd->...sd", w, n)
-    if mode == "quadratic":
-        b01, b32, b03, b12 = (_edge_b(n, p, i, j) for i, j in ((0, 1), (3, 2), (0, 3), (1, 2)))
+    if mode in ("quadratic", "pn"):
+        edge = _edge_b if mode == "quadratic" else _pn_b
+        b01, b32, b03, b12 = (edge(n, p, i, j) for i, j in ((0, 1), (3, 2), (0, 3), (1, 2)))
         out = out - (u * (1 - u)) * ((1 - v) * b01 + v * b32) - (v * (1 - v)) * ((1 - u) * b03 + u * b12)
     return _unit(out)
+
+
+OCCLUSION_FADE = 0.1  # shaders/phong.frag
+
+
+def occlusion_fallback(field: np.ndarray, linear: np.ndarray, to_eye: np.ndarray, side=1.0) -> np.ndarray:
+    """The renderer's ``--occluded linear`` rule for a curved field that faces away from the
+    viewer (the fold of issue 10; shaders/phong.frag says why): (M, 3) unit normals. field, linear: (M, 3) the
+    curved and the linear normal at M fragments; to_eye (M, 3) towards the eye; side +1
+    where the primitive's front (the side its normals agree with) is seen, -1 where its back
+    is. Facing = side * unit(field) . unit(to_eye); at or below 0 the linear normal, above
+    OCCLUSION_FADE the field, between them the two blended linearly (then normalized)."""
+    f, lin = _unit(np.asarray(field, float)), _unit(np.asarray(linear, float))
+    facing = np.asarray(side, float) * np.einsum("ij,ij->i", f, _unit(np.asarray(to_eye, float)))
+    t = (np.clip(facing, 0.0, OCCLUSION_FADE) / OCCLUSION_FADE)[:, None]
+    return _unit(lin + t * (f - lin))
 
 
 def barycentric(points: np.ndarray, p: np.ndarray) -> np.ndarray:
@@ -125,18 +160,28 @@ def inverse_bilinear(points: np.ndarray, p: np.ndarray) -> np.ndarray:
     k2 = cross2(g, f)
     k1 = cross2(e, f) + cross2(h, g)
     k0 = cross2(h, e)
+
+    def with_u(v):
+        den = e[None, :] + g[None, :] * v[:, None]
+        use_x = np.abs(den[:, 0]) > np.abs(den[:, 1])
+        num = np.where(use_x, h[:, 0] - f[0] * v, h[:, 1] - f[1] * v)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            u = num / np.where(use_x, den[:, 0], den[:, 1])
+        return np.stack([u, v], axis=1)
+
     if abs(k2) < 1e-12 * max(abs(cross2(e, f)), 1e-300):  # a parallelogram: the map is affine
-        v = -k0 / k1
-    else:
-        disc = np.sqrt(np.maximum(k1 * k1 - 4 * k0 * k2, 0.0))
-        v = (-k1 - disc) / (2 * k2)
-        alt = (-k1 + disc) / (2 * k2)
-        v = np.where((v >= -1e-6) & (v <= 1 + 1e-6), v, alt)
-    den = e[None, :] + g[None, :] * v[:, None]
-    use_x = np.abs(den[:, 0]) > np.abs(den[:, 1])
-    num = np.where(use_x, h[:, 0] - f[0] * v, h[:, 1] - f[1] * v)
-    u = num / np.where(use_x, den[:, 0], den[:, 1])
-    return np.stack([u, v], axis=1)
+        return with_u(-k0 / k1)
+    # two roots in v: the point's is the one whose (u, v), not v alone, lies in (or nearest
+    # to) the unit square (shaders/interpolation.glsl says why)
+    disc = np.sqrt(np.maximum(k1 * k1 - 4 * k0 * k2, 0.0))
+    a, b = with_u((-k1 - disc) / (2 * k2)), with_u((-k1 + disc) / (2 * k2))
+    return np.where((_outside_unit(b) < _outside_unit(a))[:, None], b, a)
+
+
+def _outside_unit(uv: np.ndarray) -> np.ndarray:
+    """(M,) how far each (u, v) lies outside the unit square (0 inside; NaN counts as far)."""
+    d = np.maximum(-uv, uv - 1.0).max(axis=1)
+    return np.nan_to_num(np.maximum(d, 0.0), nan=np.inf)
 
 
 def triangle_lattice(k: int) -> np.ndarray:

@@ -36,6 +36,13 @@ def add_parser(sub) -> None:
         "--samples", type=count, default=4, help="MSAA samples: 1, 2, 4, ... up to the renderer's limit (default 4)"
     )
     p.add_argument(
+        "--occluded",
+        choices=("field", "linear"),
+        default="field",
+        help="where the quadratic normal faces away from the viewer on a visible face: show the field as the "
+        "paper defines it (default) or the linear normal (removes the fold on grazing walls; shaders/phong.frag)",
+    )
+    p.add_argument(
         "--light",
         action="append",
         metavar="X,Y,Z:R,G,B",
@@ -173,7 +180,7 @@ def run(args) -> int:
         raise PhongError(f"{out}: the {args.aov} AOV is float data, expected an .exr file")
     check_outputs([args.mesh], [("output image", out)])
     rig = rig_from_args(args)
-    renderer = Renderer()
+    renderer = Renderer(occluded=args.occluded)
     renderer.check_target(size, args.samples, (args.aov,))
     mesh = load_mesh_reporting(args.mesh)
     normals, signs = mesh_normals(mesh, args.normals, args.weights, args.crease, args.sharp_corners)

@@ -19,6 +19,7 @@ from app.render.lights import Rig
 from app.render.shaders import program, set_uniforms
 
 PIPELINES = ("phong", "plain")
+OCCLUDED = ("field", "linear")  # what a curved mode shows where its field faces away (shaders/phong.frag)
 
 
 @dataclass
@@ -78,10 +79,15 @@ class Renderer:
     """The shading programs on one GL context (the headless one unless given).
 
     Each mode of each primitive kind is its own program (``#define MODE``), compiled on
-    first use, so every mode interpolates only what it needs.
+    first use, so every mode interpolates only what it needs. ``occluded``: what a curved
+    mode shows where its field faces away from the viewer: "field" (the default, the paper's
+    formula as it is) or "linear" (the fold remedy of issue 10); see shaders/phong.frag.
     """
 
-    def __init__(self, ctx=None):
+    def __init__(self, ctx=None, occluded: str = "field"):
+        if occluded not in OCCLUDED:
+            raise PhongError(f"--occluded {occluded!r}: expected one of {', '.join(OCCLUDED)}")
+        self.occluded = occluded
         if ctx is None:
             from app.render.context import gl_context
 
@@ -93,7 +99,7 @@ class Renderer:
     def program(self, primitive: str, mode: str, aovs: tuple[str, ...] = AOVS):
         """The program drawing ``primitive`` ("tri", "pair", "quad" or "plain") in ``mode``,
         writing ``aovs`` to attachments 0, 1, ... in that order."""
-        key = (primitive, mode if primitive != "plain" else "linear", aovs)
+        key = (primitive, mode if primitive != "plain" else "linear", self.occluded, aovs)
         if key not in self._programs:
             outputs = {f"OUT_{name.upper()}": str(i) for i, name in enumerate(aovs)}
             if primitive == "plain":
@@ -102,6 +108,8 @@ class Renderer:
                 defines = {"MODE": str(MODES.index(mode)), **outputs}
                 if primitive == "quad":
                     defines["QUAD"] = "1"
+                if self.occluded == "linear":
+                    defines["OCCLUDED_LINEAR"] = "1"
                 prog = program(self.ctx, "phong.vert", "phong.frag", f"phong_{primitive}.geom", defines=defines)
             self._programs[key] = prog
         return self._programs[key]
