@@ -36,8 +36,10 @@ def render(renderer, mesh: PolygonMesh, normals, mode, size=(256, 256), view=(0.
 
 
 def unit(v):
+    """Unit vectors along ``v``; zero vectors (pixels off the mesh) stay zero."""
     v = np.asarray(v, dtype=float)
-    return v / np.linalg.norm(v, axis=-1, keepdims=True)
+    length = np.linalg.norm(v, axis=-1, keepdims=True)
+    return np.divide(v, length, out=np.zeros_like(v), where=length > 0)
 
 
 def angle_deg(a, b):
