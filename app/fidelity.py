@@ -29,6 +29,7 @@ import numpy as np
 
 from app.errors import PhongError
 from app.mesh import PolygonMesh
+from app.resources import mesh as shipped_mesh
 
 METHODS = ("flat", "linear", "quadratic", "pn")
 DEFAULT_FACES = (1000, 4000)
@@ -389,7 +390,7 @@ def run(args) -> int:
 
 
 # ------------------------------------------------------------------ Plate C
-PLATE_C_MESH = Path(__file__).resolve().parent.parent / "meshes" / "dense" / "stanford-bunny.obj"
+PLATE_C_MESH = shipped_mesh("dense/stanford-bunny.obj")
 PLATE_C_FRACTION = 0.02
 PLATE_C_PANELS = (("flat", "flat", "coarse"), ("linear", "linear", "coarse"), ("quadratic", "quadratic", "coarse"),
                   ("dense", "linear", "dense"))  # fmt: skip

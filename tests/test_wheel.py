@@ -60,6 +60,7 @@ def test_imports_the_installed_package(installed):
     assert shaders.parent.parent == site and (shaders / "phong.frag").is_file()
     assert mesh.parent.parent.parent == site and mesh.is_file()
     assert not (site / "app" / "meshes" / "real").exists(), "the real meshes are test data, not shipped"
+    assert (site / "app" / "meshes" / "dense" / "stanford-bunny.obj").is_file(), "plates needs the dense scans"
 
 
 def test_version_and_help(installed):
@@ -105,7 +106,7 @@ def test_render(installed, ball, renderer):  # renderer: skips with the reason w
 def test_plates_and_models(installed, renderer):
     exe, _, work, env = installed
     _run([exe, "plates", "-o", "plates", "--size", "96x96"], work, env)
-    for name in [*PLATES, *(f"{p}_{panel}" for p in PLATES for panel in PANELS), "fig4"]:
+    for name in [*PLATES, *(f"{p}_{panel}" for p in PLATES for panel in PANELS), "fig4", "plate_c", "fidelity"]:
         assert (work / "plates" / f"{name}.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", name
     _run([exe, "models"], work, env)  # the default folder: meshes/ where it runs, made if missing
     assert sorted(p.name for p in (work / "meshes").iterdir()) == sorted(
