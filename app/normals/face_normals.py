@@ -6,6 +6,7 @@ cyclic vertex order); pass 2 decides the real orientation.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -34,6 +35,12 @@ class FaceNormals:
         previous one, so reflex corners of concave polygons are above pi
     volume_term : (F,) float64, centroid . vector_area / 6, input winding (the face's
         share of the signed volume of a closed surface, by the divergence theorem)
+    frame_exponent : int, lengths in ``vector_area``, ``area`` and ``volume_term`` are in
+        units of 2**frame_exponent (areas of 4**frame_exponent, volumes 8**...). It is 0,
+        so they are the true values, for every mesh whose largest coordinate magnitude is
+        within 2**-250 .. 2**250 (about 1e-75 .. 1e75); beyond, the mesh is measured as
+        if scaled by a power of two to a largest coordinate in [0.5, 1), which is exact,
+        keeps every area and volume finite and every ratio between them unchanged.
     """
 
     vector_area: np.ndarray
@@ -42,6 +49,27 @@ class FaceNormals:
     degenerate: np.ndarray
     corner_angle: np.ndarray
     volume_term: np.ndarray
+    frame_exponent: int = 0
+
+
+#: Meshes whose largest coordinate magnitude lies in [2**-FRAME_RANGE, 2**FRAME_RANGE]
+#: are measured in their own units (``FaceNormals.frame_exponent == 0``).
+FRAME_RANGE = 250
+
+#: The smallest positive normal float64: the area of a non-degenerate face is never below
+#: it, so a face far smaller than the mesh's largest ones (whose true area underflows)
+#: still has a positive area weight, and a fan of only such faces a normal of its own.
+_TINY_AREA = 2.2250738585072014e-308
+
+
+def frame_exponent(vertices: np.ndarray) -> int:
+    """The power of two the areas and volumes of pass 1 are measured in (see FaceNormals)."""
+    if len(vertices) == 0:
+        return 0
+    m = float(np.max(np.abs(vertices)))
+    if not np.isfinite(m) or m == 0.0 or 2.0**-FRAME_RANGE <= m <= 2.0**FRAME_RANGE:
+        return 0
+    return max(math.frexp(m)[1], -1000)  # 2**1000 still a float64: a subnormal-only mesh
 
 
 def face_normals(mesh: PolygonMesh) -> FaceNormals:
@@ -51,21 +79,35 @@ def face_normals(mesh: PolygonMesh) -> FaceNormals:
     plane of a moderately warped polygon (remark (1) of section 3.1) and for a planar one
     twice its vector area. Points are taken relative to the face's first vertex so large
     coordinates do not cancel.
+
+    Scale safety: each face's differences are divided by the power of two of its largest
+    one before any product (exact: only the exponent changes), so the unit normal, the
+    degeneracy test (area against squared perimeter, scale-invariant) and the corner
+    angles are the same for a triangle of size 1e-300, 1 or 1e300, and no product
+    overflows or underflows. (Only a face whose differences themselves overflow, with
+    coordinates near 1e308, takes them in the power-of-two frame of ``frame_exponent``.)
+    Areas and volumes are then put back, exactly, in the mesh's units, or in that frame
+    for meshes beyond 1e+-75, so they stay finite; for meshes within that range the
+    results are bit for bit those of the plain formula wherever it did not overflow. A
+    non-degenerate face too small beside the mesh's largest coordinate for its area to be
+    a normal float64 in the frame (below 2.2e-308 of it) gets that smallest area, not 0.
     """
+    k = frame_exponent(mesh.vertices)
     vector_area, area, degenerate, unit, angle, volume = _face_kernel(
-        mesh.vertices, mesh.face_offsets, mesh.corner_vertices, DEGENERATE_AREA_RATIO
+        mesh.vertices, mesh.face_offsets, mesh.corner_vertices, DEGENERATE_AREA_RATIO, k
     )
-    return FaceNormals(vector_area, unit, area, degenerate, angle, volume)
+    return FaceNormals(vector_area, unit, area, degenerate, angle, volume, k)
 
 
 @njit(cache=True, nogil=True)
-def _face_kernel(vertices, offsets, corners, ratio):
+def _face_kernel(vertices, offsets, corners, ratio, k_frame):
     """One loop over the faces: Newell's vector, area, degeneracy, corner angles, volume.
 
     A compiled loop because the same work as numpy array operations makes ~40 passes over
     (C,)-sized temporaries and took 0.65 s for 1.3 M triangles (this loop: ~30 ms).
     """
     n_faces = offsets.shape[0] - 1
+    frame = math.ldexp(1.0, -k_frame)
     vector_area = np.zeros((n_faces, 3))
     unit = np.zeros((n_faces, 3))
     area = np.zeros(n_faces)
@@ -79,38 +121,75 @@ def _face_kernel(vertices, offsets, corners, ratio):
             degenerate[f] = True
             continue
         o = vertices[corners[s]]
+        # the face's scale: the power of two of its largest difference from the first
+        # vertex; differences are in the mesh's units (unit = 1) unless they overflow
+        unit_scale = 1.0
+        in_frame = False
+        big = 0.0
+        for i in range(1, k):
+            a = vertices[corners[s + i]]
+            big = max(big, abs(a[0] - o[0]), abs(a[1] - o[1]), abs(a[2] - o[2]))
+        if not np.isfinite(big):
+            unit_scale = frame
+            in_frame = True
+            big = 0.0
+            for i in range(1, k):
+                a = vertices[corners[s + i]]
+                big = max(big, abs(a[0] * frame - o[0] * frame), abs(a[1] * frame - o[1] * frame))
+                big = max(big, abs(a[2] * frame - o[2] * frame))
+        if big == 0.0:  # every corner at one point (or one corner)
+            degenerate[f] = True
+            continue
+        # differences times g are below 1 in magnitude (at least 2**-51 for subnormal ones)
+        fe = max(math.frexp(big)[1], -1023)
+        g = math.ldexp(1.0, -fe)
+        ox, oy, oz = o[0] * unit_scale, o[1] * unit_scale, o[2] * unit_scale
         nx = ny = nz = 0.0
         cx = cy = cz = 0.0
         perimeter = 0.0
         for i in range(k):
             a = vertices[corners[s + i]]
             b = vertices[corners[s + (i + 1) % k]]
-            ax, ay, az = a[0] - o[0], a[1] - o[1], a[2] - o[2]
-            bx, by, bz = b[0] - o[0], b[1] - o[1], b[2] - o[2]
+            ax = (a[0] * unit_scale - ox) * g
+            ay = (a[1] * unit_scale - oy) * g
+            az = (a[2] * unit_scale - oz) * g
+            bx = (b[0] * unit_scale - ox) * g
+            by = (b[1] * unit_scale - oy) * g
+            bz = (b[2] * unit_scale - oz) * g
             nx += ay * bz - az * by
             ny += az * bx - ax * bz
             nz += ax * by - ay * bx
-            cx += a[0]
-            cy += a[1]
-            cz += a[2]
+            cx += a[0] * frame
+            cy += a[1] * frame
+            cz += a[2] * frame
             perimeter += np.sqrt((bx - ax) ** 2 + (by - ay) ** 2 + (bz - az) ** 2)
         norm = np.sqrt(nx * nx + ny * ny + nz * nz)
-        vector_area[f, 0], vector_area[f, 1], vector_area[f, 2] = nx, ny, nz
+        # back to the frame's units: lengths times 2**fe (in the frame already, or in the
+        # mesh's units, then times 2**-k_frame); areas times 4**that
+        e2 = 2 * fe if in_frame else 2 * (fe - k_frame)
+        vx, vy, vz = math.ldexp(nx, e2), math.ldexp(ny, e2), math.ldexp(nz, e2)
+        vector_area[f, 0], vector_area[f, 1], vector_area[f, 2] = vx, vy, vz
         # signed volume term of the divergence theorem, centroid . N / 6
-        volume[f] = (cx * nx + cy * ny + cz * nz) / k / 6.0
+        volume[f] = (cx * vx + cy * vy + cz * vz) / k / 6.0
         flat = k < 3 or norm <= ratio * 2.0 * perimeter * perimeter
         degenerate[f] = flat
         ux = uy = uz = 0.0
         if not flat:
-            area[f] = 0.5 * norm
+            area[f] = max(math.ldexp(0.5 * norm, e2), _TINY_AREA)
             ux, uy, uz = nx / norm, ny / norm, nz / norm
             unit[f, 0], unit[f, 1], unit[f, 2] = ux, uy, uz
         for i in range(k):
             p = vertices[corners[s + i]]
             q = vertices[corners[s + (i + 1) % k]]
             r = vertices[corners[s + (i - 1 + k) % k]]
-            tx, ty, tz = q[0] - p[0], q[1] - p[1], q[2] - p[2]  # to next
-            wx, wy, wz = r[0] - p[0], r[1] - p[1], r[2] - p[2]  # to previous
+            px, py, pz = p[0] * unit_scale, p[1] * unit_scale, p[2] * unit_scale
+            # to next, to previous, in the face's scale
+            tx = (q[0] * unit_scale - px) * g
+            ty = (q[1] * unit_scale - py) * g
+            tz = (q[2] * unit_scale - pz) * g
+            wx = (r[0] * unit_scale - px) * g
+            wy = (r[1] * unit_scale - py) * g
+            wz = (r[2] * unit_scale - pz) * g
             xx = ty * wz - tz * wy
             xy = tz * wx - tx * wz
             xz = tx * wy - ty * wx
