@@ -2,7 +2,8 @@
 
 trimesh's OBJ loader triangulates polygons and merges or renumbers vertices, which loses
 what the paper needs (faces are cyclic vertex lists, a quad is one face), so OBJ is read
-here. Lines are classified in one Python pass; numbers are converted in bulk by numpy.
+here. Lines are classified and numbers converted in bulk by numpy; a line-by-line reader
+handles the unusual files and names the line of every error.
 """
 
 from __future__ import annotations
@@ -13,11 +14,21 @@ from pathlib import Path
 
 import numpy as np
 
-from app.errors import MeshError
+from app.errors import MeshError, PhongError
 from app.mesh import SMOOTH_OFF, SMOOTH_UNSPECIFIED, PolygonMesh
 from app.meshio import textfmt
 from app.meshio.atomic import atomic_output
-from app.meshio.text import read_bytes
+from app.meshio.text import (
+    HASH,
+    SPACE,
+    TAB,
+    line_table,
+    numbers_per_line,
+    obj_corners,
+    read_bytes,
+    split_lines,
+    strip_bom,
+)
 
 #: Statements that are valid OBJ and carry nothing a polygon mesh needs.
 _IGNORED = {
@@ -29,24 +40,37 @@ _IGNORED = {
 
 
 def read_obj(path: str | Path) -> PolygonMesh:
-    """Read an OBJ file: vertices, polygon faces, ``vn`` references, materials, groups and
-    smoothing groups. Negative (relative) indices and ``v/vt/vn``, ``v//vn``, ``v//``
-    corners are understood; a missing ``.mtl`` is a warning, not an error.
+    r"""Read an OBJ file: vertices, polygon faces, ``vn`` references, materials, groups and
+    smoothing groups. Negative (relative) indices and ``v/vt/vn``, ``v//vn``, ``v/vt``,
+    ``v//`` corners are understood; a missing ``.mtl`` is a warning, not an error.
 
-    Files of plain ``v``/``vn``/``f`` lines are split into lines and numbers by numpy
+    Also accepted: a UTF-8 byte order mark, CRLF or CR line ends, ``\`` line
+    continuations, trailing ``# comments`` (a ``#`` at the start of a token), ``v`` lines
+    of 3 numbers or more (x y z, then w or r g b: each line keeps its own first three).
+
+    Files of ``v``/``vn``/``vt``/``f`` lines are split into lines and numbers by numpy
     (:func:`_scan_vectorized`); anything unusual (indented lines, line continuations, a
     number that does not parse) goes through the line-by-line reader, which also gives
-    the precise message for a bad line.
+    the precise message for a bad line: whenever the vectorized path finds a problem,
+    the file is read again line by line and that reader's message is the one raised.
     """
     path = Path(path)
     name = str(path)
     raw = read_bytes(path)
     if b"\0" in raw[:4096]:
         raise MeshError(name, "not a text OBJ file (binary data found)", line=1)
+    raw = strip_bom(raw)
     scan = _scan_vectorized(name, raw)
-    if scan is None:
-        scan = _scan_lines(name, raw)
-    return _build(name, path, scan)
+    if scan is not None:
+        try:
+            return _build(name, path, scan)
+        except MeshError:
+            pass  # the line reader finds the same problem and names it precisely
+    return _build(name, path, _scan_lines(name, raw))
+
+
+#: Smoothing group numbers are kept as written up to this (``face_smoothing`` is int32).
+_SMOOTH_MAX = 2**31 - 1
 
 
 class _Statements:
@@ -62,7 +86,8 @@ class _Statements:
         self.points_lines = 0
 
     def handle(self, i: int, toks: list[str]) -> None:
-        """Statement ``toks`` on line i (1-based); raises MeshError for unknown ones."""
+        """Statement ``toks`` (comment stripped) on line i (1-based); raises MeshError
+        for unknown ones."""
         key = toks[0]
         material, group, smoothing = self.state
         if key in ("g", "o"):
@@ -73,10 +98,10 @@ class _Statements:
             value = toks[1] if len(toks) > 1 else "off"
             if value in ("off", "0"):
                 smoothing = SMOOTH_OFF
-            elif value.isdigit():
+            elif value.isascii() and value.isdigit():
                 smoothing = int(value)
             else:
-                raise MeshError(self.name, f"smoothing group {value!r}, expected a number or 'off'", i)
+                raise MeshError(self.name, f"smoothing group {_shown(value)!r}, expected a number or 'off'", i)
         elif key == "mtllib":
             self.mtllib = " ".join(toks[1:])
             return
@@ -86,30 +111,82 @@ class _Statements:
         elif key in _IGNORED:
             return
         else:
-            shown = key if len(key) <= 20 and key.isprintable() else key[:20].encode("unicode_escape").decode()
-            raise MeshError(self.name, f"unknown statement {shown!r}, expected an OBJ statement (v, vn, f, ...)", i)
+            expected = "expected an OBJ statement (v, vn, f, ...)"
+            raise MeshError(self.name, f"unknown statement {_shown(key)!r}, {expected}", i)
         self.state = (material, group, smoothing)
         self.changes.append((i, material, group, smoothing))
 
     def face_attributes(self, face_line: np.ndarray) -> np.ndarray:
-        """(F, 3) int32 (material, group, smoothing) in force at each face's line."""
-        table = np.array([(-1, -1, -1, SMOOTH_UNSPECIFIED), *self.changes], dtype=np.int64)
+        """(F, 3) int32 (material, group, smoothing) in force at each face's line.
+
+        Smoothing numbers above 2**31 - 1 (some exporters write 32-bit masks) do not fit
+        ``face_smoothing``: each distinct one gets the smallest positive number no group
+        of the file uses, so no two groups ever share a number (the output then names
+        the group by that number).
+        """
+        changes = self.changes
+        big = sorted({c[3] for c in changes if c[3] > _SMOOTH_MAX})
+        if big:
+            used = {c[3] for c in changes if c[3] <= _SMOOTH_MAX}
+            fresh, nxt = {}, 1
+            for value in big:
+                while nxt in used:
+                    nxt += 1
+                fresh[value] = nxt
+                nxt += 1
+            changes = [(i, m, g, fresh.get(s, s)) for i, m, g, s in changes]
+        table = np.array([(-1, -1, -1, SMOOTH_UNSPECIFIED), *changes], dtype=np.int64)
         at = np.searchsorted(table[:, 0], face_line, side="right") - 1
         return table[at, 1:].astype(np.int32)
 
 
+def _shown(text: str) -> str:
+    """Text from the file for a message: at most 20 characters, non-printables escaped."""
+    return _printable(text[:20])
+
+
+def _printable(text: str) -> str:
+    """``text`` with non-printable characters (newlines, surrogate-escaped bytes of a
+    non-UTF-8 file name, ...) written as Python escapes, so it is one line of UTF-8."""
+    if text.isprintable():
+        return text
+    return "".join(c if c.isprintable() else c.encode("unicode_escape").decode("ascii") for c in text)
+
+
+def _tokens(line: str) -> list[str]:
+    """The tokens of a statement, a trailing comment (from a '#' that starts a token) dropped."""
+    toks = line.split()
+    for k, t in enumerate(toks):
+        if t[0] == "#":
+            return toks[:k]
+    return toks
+
+
+def _logical_lines(text: str):
+    """(line number, text) of every statement: lines ending in a backslash are joined
+    with the next, and numbered by their first line."""
+    lines = split_lines(text)
+    i, n = 0, len(lines)
+    while i < n:
+        number, line = i + 1, lines[i]
+        while line.endswith("\\") and i + 1 < n:
+            i += 1
+            line = line[:-1] + " " + lines[i]
+        if line.endswith("\\"):
+            line = line[:-1]
+        yield number, line
+        i += 1
+
+
 def _scan_lines(name: str, raw: bytes) -> dict:
     """The line-by-line reader: every statement, with line numbers for every message."""
-    text = raw.decode("utf-8", errors="replace")
-    if "\\\n" in text:  # line continuations join lines; later line numbers count joined lines
-        text = text.replace("\\\r\n", " ").replace("\\\n", " ")
     st = _Statements(name)
     v_lines, v_no, n_lines, n_no = [], [], [], []
     face_tokens: list[str] = []
     face_size, face_line, face_nv, face_nn = [], [], [], []
-    for i, line in enumerate(text.splitlines(), 1):
-        toks = line.split()
-        if not toks or toks[0][0] == "#":
+    for i, line in _logical_lines(raw.decode("utf-8", errors="replace")):
+        toks = _tokens(line)
+        if not toks:
             continue
         key = toks[0]
         if key == "v":
@@ -144,45 +221,53 @@ def _scan_lines(name: str, raw: bytes) -> dict:
     }
 
 
-_SPACE, _TAB, _CR, _NL, _SLASH, _HASH = 32, 9, 13, 10, 47, 35
-
-
 def _scan_vectorized(name: str, raw: bytes) -> dict | None:
-    """Split ``v``/``vn``/``f`` lines with numpy; None when the file needs the line reader."""
-    if b"\\\n" in raw or b"\\\r\n" in raw:
-        return None
+    """Split ``v``/``vn``/``f`` lines with numpy; None when the file needs the line reader.
+
+    No Python loop runs per ``v``, ``vn``, ``vt`` or ``f`` line: lines are found and face
+    indices parsed by compiled loops (:mod:`app.meshio.text`), coordinates by numpy in
+    one call per kind; only the other statements (``g``, ``usemtl``, ``s``, ...) are
+    handled one by one.
+    """
+    if b"\\\n" in raw or b"\\\r\n" in raw or raw.endswith(b"\\"):
+        return None  # line continuations
+    if not raw.endswith(b"\n"):
+        raw += b"\n"
     buf = np.frombuffer(raw, dtype=np.uint8)
-    nl = np.flatnonzero(buf == _NL)
-    starts = np.concatenate([[0], nl + 1])
-    ends = np.concatenate([nl, [len(buf)]])
-    has_cr = (ends > starts) & (buf[np.maximum(ends - 1, 0)] == _CR)
-    ends = ends - has_cr
+    starts, ends, lone_cr = line_table(buf)
+    if lone_cr:
+        return None  # a CR that is not part of a CRLF: a classic Mac file, or a stray one
     length = ends - starts
-    padded = np.concatenate([buf, np.zeros(3, np.uint8)])
-    c0, c1, c2 = padded[starts], padded[starts + 1], padded[starts + 2]
-    blank1 = (c1 == _SPACE) | (c1 == _TAB)
+    last = len(buf) - 1
+
+    def at(k):  # byte k of each line, 0 past its end
+        return np.where(length > k, buf[np.minimum(starts + k, last)], 0)
+
+    c0, c1, c2 = at(0), at(1), at(2)
+    blank1 = (c1 == SPACE) | (c1 == TAB)
+    blank2 = (c2 == SPACE) | (c2 == TAB)
     is_v = (c0 == ord("v")) & blank1
-    is_vn = (c0 == ord("v")) & (c1 == ord("n")) & ((c2 == _SPACE) | (c2 == _TAB))
+    is_vn = (c0 == ord("v")) & (c1 == ord("n")) & blank2
+    is_vt = (c0 == ord("v")) & (c1 == ord("t")) & blank2
     is_f = (c0 == ord("f")) & blank1
-    skip = (length == 0) | (c0 == _HASH)
-    if ((c0 == _SPACE) | (c0 == _TAB)).any():
-        return None  # indented lines: let the line reader sort them out
+    skip = (length == 0) | (c0 == HASH) | is_vt
+    if ((c0 == SPACE) | (c0 == TAB)).any():
+        return None  # indented or blank-but-spaces lines: let the line reader sort them out
     other = np.flatnonzero(~(is_v | is_vn | is_f | skip))
     st = _Statements(name)
     for i in other.tolist():
-        toks = raw[starts[i] : ends[i]].decode("utf-8", errors="replace").split()
+        toks = _tokens(raw[starts[i] : ends[i]].decode("utf-8", errors="replace"))
         if toks and toks[0] in ("f", "fo", "v", "vn"):
             return None  # 'fo', or v/f glued to something odd
-        if toks and toks[0][0] != "#":
+        if toks:
             st.handle(i + 1, toks)
 
-    vertices = _numbers(raw, starts[is_v] + 2, ends[is_v], np.float64, (3, 4, 6))
-    normals = _numbers(raw, starts[is_vn] + 3, ends[is_vn], np.float64, (3,))
+    vertices = _coordinates(buf, starts[is_v] + 1, ends[is_v])
+    normals = _coordinates(buf, starts[is_vn] + 2, ends[is_vn])
     if vertices is None or normals is None:
         return None
     f_lines = np.flatnonzero(is_f)
-    text = b"\n".join([raw[s:e] for s, e in zip((starts[f_lines] + 1).tolist(), ends[f_lines].tolist())])
-    corners = _corner_indices(text, len(f_lines))
+    corners = obj_corners(buf, starts[f_lines] + 1, ends[f_lines])
     if corners is None:
         return None
     sizes, v_index, n_index = corners
@@ -201,62 +286,21 @@ def _scan_vectorized(name: str, raw: bytes) -> dict | None:
     }
 
 
-def _numbers(raw: bytes, starts, ends, dtype, widths) -> np.ndarray | None:
-    """(N, 3) from N line bodies holding one of ``widths`` numbers each; None if not so."""
+def _coordinates(buf, starts, ends) -> np.ndarray | None:
+    """(N, 3): the first three numbers of N line bodies of three numbers or more; None
+    unless every token of every line is a number and every line has three."""
     if len(starts) == 0:
         return np.zeros((0, 3))
-    text = b" ".join([raw[s:e] for s, e in zip(starts.tolist(), ends.tolist())])
-    values = _fromstring(text, dtype)
-    if values is None:
+    parsed = numbers_per_line(buf, starts, ends, np.float64)
+    if parsed is None:
         return None
-    for w in widths:
-        if len(values) == w * len(starts):
-            return values.reshape(-1, w)[:, :3].astype(np.float64)
-    return None
-
-
-def _corner_indices(text: bytes, n_faces: int):
-    """Corner counts and OBJ vertex (and normal) indices of face line bodies joined by
-    newlines, or None when some corner has no integer vertex index."""
-    if n_faces == 0:
-        return np.zeros(0, np.int64), np.zeros(0, np.int64), None
-    b = np.frombuffer(text, dtype=np.uint8)
-    newline = b == _NL
-    boundary = (b == _SPACE) | (b == _TAB) | (b == _CR) | newline
-    start = ~boundary
-    start[1:] &= boundary[:-1]
-    # tokens per line: token starts between consecutive newlines
-    cuts = np.searchsorted(np.flatnonzero(start), np.concatenate([[0], np.flatnonzero(newline), [len(b)]]))
-    sizes = np.diff(cuts).astype(np.int64)
-    n_tokens = int(sizes.sum())
-    slash = b == _SLASH
-    if not slash.any():
-        v_index = _fromstring(text, np.int64)
-        return (sizes, v_index, None) if v_index is not None and len(v_index) == n_tokens else None
-    # component of each byte inside its token: slashes seen since the token started
-    idx = np.arange(len(b))
-    token_start = np.maximum.accumulate(np.where(start, idx, 0))
-    seen = np.cumsum(slash)
-    component = seen - seen[token_start] + slash[token_start]
-    v_index = _fromstring(np.where(~slash & (component == 0), b, _SPACE).astype(np.uint8).tobytes(), np.int64)
-    if v_index is None or len(v_index) != n_tokens:
+    values, counts = parsed
+    if counts.min() < 3:
         return None
-    n_index = _fromstring(np.where(~slash & (component == 2), b, _SPACE).astype(np.uint8).tobytes(), np.int64)
-    return sizes, v_index, (n_index if n_index is not None and len(n_index) == n_tokens else None)
-
-
-def _fromstring(text: bytes, dtype) -> np.ndarray | None:
-    """Whitespace-separated numbers parsed in C; None if some token is not one.
-
-    numpy's text mode stops (with a DeprecationWarning) at the first bad token, so the
-    caller compares the count with the number of tokens it expects.
-    """
-    with _warnings.catch_warnings():
-        _warnings.simplefilter("ignore")
-        try:
-            return np.fromstring(text, dtype=dtype, sep=" ")
-        except ValueError:
-            return None
+    if counts.max() == 3:
+        return values.reshape(-1, 3)
+    first = np.cumsum(counts) - counts
+    return values[first[:, None] + np.arange(3)]
 
 
 def _build(name: str, path: Path, scan: dict) -> PolygonMesh:
@@ -281,18 +325,18 @@ def _build(name: str, path: Path, scan: dict) -> PolygonMesh:
         raise MeshError(name, f"face with {sizes[f]} corners, expected at least 3", int(face_line[f]))
     offsets = np.zeros(len(sizes) + 1, dtype=np.int64)
     np.cumsum(sizes, out=offsets[1:])
-    corner_line = np.repeat(face_line, sizes)
-    corners = _resolve(name, scan["v_index"], np.repeat(scan["face_nv"], sizes), len(vertices), corner_line, "vertex")
+    where = (scan["face_nv"], sizes, face_line)
+    corners = _resolve(name, scan["v_index"], len(vertices), where, "vertex")
     corner_normals = None
     if scan["n_index"] is not None:
-        nn = np.repeat(scan["face_nn"], sizes)
-        corner_normals = normals[_resolve(name, scan["n_index"], nn, len(normals), corner_line, "normal")]
+        where = (scan["face_nn"], sizes, face_line)
+        corner_normals = normals[_resolve(name, scan["n_index"], len(normals), where, "normal")]
     warn: list[str] = []
     if st.mtllib is not None and not (path.parent / st.mtllib).is_file():
         warn.append(f"{name}: material library {st.mtllib!r} not found; materials are kept by name")
+    attr = st.face_attributes(face_line)
     for w in warn:
         _warnings.warn(w, stacklevel=3)
-    attr = st.face_attributes(face_line)
     return PolygonMesh(
         vertices,
         offsets,
@@ -310,28 +354,23 @@ def _build(name: str, path: Path, scan: dict) -> PolygonMesh:
 
 
 def _parse_floats(name: str, lines: list[list[str]], line_no: list[int], what: str) -> np.ndarray:
-    """(N, 3) float64 from the tokens of ``v x y z [w | r g b]`` / ``vn x y z`` lines."""
+    """(N, 3) float64, each line's first three numbers, from the tokens of
+    ``v x y z [w | r g b]`` / ``vn x y z`` lines; every token must be a number."""
     if not lines:
         return np.zeros((0, 3))
-    rows = [toks[1:4] for toks in lines]
-    try:
-        out = np.array(rows, dtype=np.float64)
-        ok = out.ndim == 2 and out.shape[1] == 3
-    except ValueError:
-        ok = False
-    if not ok:
-        for k, row in enumerate(rows):
-            if len(row) != 3 or not all(_is_number(x) for x in row):
-                raise MeshError(name, f"{what} {' '.join(row)!r}, expected three numbers", line_no[k])
+    out = np.empty((len(lines), 3))
+    for k, toks in enumerate(lines):
+        try:
+            if len(toks) < 4:
+                raise ValueError
+            row = [float(t) for t in toks[1:]]
+        except ValueError:
+            shown = _printable(" ".join(toks[1:])[:60])
+            raise MeshError(
+                name, f"{what} {shown!r}, expected three numbers (x y z, then optionally more numbers)", line_no[k]
+            ) from None
+        out[k] = row[:3]
     return out
-
-
-def _is_number(text: str) -> bool:
-    try:
-        float(text)
-    except ValueError:
-        return False
-    return True
 
 
 def _split_corners(tokens: list[str]):
@@ -349,35 +388,53 @@ def _split_corners(tokens: list[str]):
     return v_tok, None
 
 
+_INT64 = (-(2**63), 2**63 - 1)
+
+
 def _to_int(name, tokens, corner_line, what) -> np.ndarray:
     """Index tokens -> int64, naming the line of the first that is not an integer."""
-    try:
-        return np.array(tokens, dtype=np.int64)
-    except (ValueError, OverflowError):
-        for k, t in enumerate(tokens):
-            try:
-                int(t)
-            except (ValueError, OverflowError):
-                raise MeshError(name, f"{what} index {t!r}, expected an integer", int(corner_line[k])) from None
-        raise
+    for k, t in enumerate(tokens):
+        try:
+            value = int(t)
+        except ValueError:
+            raise MeshError(name, f"{what} index {_shown(t)!r}, expected an integer", int(corner_line[k])) from None
+        if not _INT64[0] <= value <= _INT64[1]:
+            raise MeshError(
+                name, f"{what} index {_shown(t)!r} out of range, expected a 64-bit integer", int(corner_line[k])
+            )
+    return np.array([int(t) for t in tokens], dtype=np.int64)
 
 
-def _resolve(name, idx, n_before, n_total, corner_line, what) -> np.ndarray:
-    """OBJ's 1-based (or negative, relative) indices -> 0-based, checked in range."""
+def _resolve(name, idx, n_total, where, what) -> np.ndarray:
+    """OBJ's 1-based (or negative, relative) indices -> 0-based, checked in range.
+
+    where : (face_n_before, sizes, face_line), per face: the vertices (or normals) listed
+    before it, its corner count and its line, to resolve relative indices and name lines.
+    """
+    if len(idx) and idx.min() > 0 and idx.max() <= n_total:  # the usual file: no relative index
+        return idx - 1
+    face_n_before, sizes, face_line = where
+    n_before = np.repeat(face_n_before, sizes)
     out = np.where(idx < 0, n_before + idx, idx - 1)
     bad = np.flatnonzero((idx == 0) | (out < 0) | (out >= n_total))
     if len(bad):
         k = int(bad[0])
+        line = int(np.repeat(face_line, sizes)[k])
         raise MeshError(
             name,
             f"{what} index {int(idx[k])} out of range, expected 1..{n_total} or -1..-{int(n_before[k])}",
-            int(corner_line[k]),
+            line,
         )
     return out
 
 
 def write_obj(path, mesh: PolygonMesh, corners: np.ndarray, corner_output: np.ndarray, normals: np.ndarray):
     """Write ``v`` per input vertex, ``vn`` per output normal and ``f v//vn`` per face.
+
+    Positions are written in the shortest decimal that reads back as the same float64
+    (Python's repr), so a file read and written again keeps every coordinate bit for bit.
+    Normals are unit vectors written to 6 decimals (``%.6f``): each component within
+    5e-7, a direction within about 1e-6 radians, which no renderer or test resolves.
 
     Parameters
     ----------
@@ -386,10 +443,14 @@ def write_obj(path, mesh: PolygonMesh, corners: np.ndarray, corner_output: np.nd
     normals : (N, 3) float64, one per output vertex
     """
     v = mesh.vertices
-    head = f"# written by phong-revisited from {Path(mesh.source).name}\n"
+    for what, values in (("vertex position", v), ("normal", normals)):
+        bad = np.flatnonzero(~np.isfinite(values).all(axis=1))
+        if len(bad):
+            raise PhongError(f"{path}: cannot write {what} {int(bad[0])} = {values[bad[0]].tolist()}, not finite")
+    head = f"# written by phong-revisited from {_printable(Path(mesh.source).name)}\n"
     if mesh.mtllib:
-        head += f"mtllib {mesh.mtllib}\n"
-    parts = [head.encode(), (("v %.9g %.9g %.9g\n" * len(v)) % tuple(v.ravel().tolist())).encode()]
+        head += f"mtllib {_printable(mesh.mtllib)}\n"
+    parts = [head.encode("utf-8", "backslashreplace"), textfmt.shortest_lines("v ", v)]
     parts.append(textfmt.fixed_lines("vn ", normals, 6))
     vi = mesh.corner_vertices[corners] + 1
     ni = corner_output[corners] + 1
@@ -405,7 +466,7 @@ def _face_lines(mesh: PolygonMesh, vi: np.ndarray, ni: np.ndarray) -> list[bytes
     out = []
     for a, b in itertools.pairwise(cuts):
         if a in heads:
-            out.append(heads[a].encode())
+            out.append(heads[a].encode("utf-8", "backslashreplace"))
         s, e = mesh.face_offsets[a], mesh.face_offsets[b]
         out.append(textfmt.face_lines(vi[s:e], ni[s:e], mesh.face_offsets[a : b + 1] - s))
     return out
@@ -424,9 +485,9 @@ def _attribute_statements(mesh: PolygonMesh) -> dict[int, str]:
         g, m, s = attrs[f]
         head = ""
         if g >= 0:
-            head += f"g {mesh.groups[g]}\n"
+            head += f"g {_printable(mesh.groups[g])}\n"
         if m >= 0:
-            head += f"usemtl {mesh.materials[m]}\n"
+            head += f"usemtl {_printable(mesh.materials[m])}\n"
         head += "s off\n" if s == SMOOTH_OFF else (f"s {s}\n" if s > 0 else "")
         heads[f] = head
     return heads

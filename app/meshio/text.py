@@ -1,10 +1,23 @@
-"""Reading a text mesh file with the errors every reader shares."""
+"""Reading a text mesh file with the errors every reader shares, and the numpy helpers
+the text readers' vectorized paths share (lines, line bodies, numbers per line)."""
 
 from __future__ import annotations
 
+import re
+import warnings
 from pathlib import Path
 
+import numpy as np
+from numba import njit
+
 from app.errors import MeshError
+
+BOM = b"\xef\xbb\xbf"
+SPACE, TAB, CR, NL, SLASH, HASH = 32, 9, 13, 10, 47, 35
+
+#: Line breaks of the line-by-line readers: LF, CRLF and a lone CR (classic Mac). Not
+#: Python's splitlines(), which also breaks at form feeds, \x1c..\x1e and U+2028.
+_LINE_BREAK = re.compile(r"\r\n|\n|\r")
 
 
 def read_bytes(path: str | Path) -> bytes:
@@ -19,9 +32,213 @@ def read_bytes(path: str | Path) -> bytes:
         raise MeshError(str(path), f"cannot read: {exc.strerror or exc}") from None
 
 
+def strip_bom(raw: bytes) -> bytes:
+    """The bytes without a leading UTF-8 byte order mark (Windows editors write one)."""
+    return raw[len(BOM) :] if raw.startswith(BOM) else raw
+
+
+def split_lines(text: str) -> list[str]:
+    """Lines split at LF, CRLF or CR only, so line numbers are an editor's."""
+    lines = _LINE_BREAK.split(text)
+    if lines and lines[-1] == "":
+        lines.pop()
+    return lines
+
+
 def read_text(path: str | Path, kind: str) -> list[str]:
     """The file's lines; binary data is an error naming the format expected."""
     raw = read_bytes(path)
     if b"\0" in raw[:4096]:
         raise MeshError(str(path), f"not a text {kind} file (binary data found)", line=1)
-    return raw.decode("utf-8", errors="replace").splitlines()
+    return split_lines(strip_bom(raw).decode("utf-8", errors="replace"))
+
+
+def parse_numbers(text: bytes | np.ndarray, dtype) -> np.ndarray | None:
+    """Whitespace-separated numbers parsed in C; None if some token is not one.
+
+    numpy stops at the first token that is not a number (numpy 2 raises ValueError,
+    older versions warn with DeprecationWarning and return what it read); both are None
+    here. Callers still compare the count with the tokens they counted: numpy's integer
+    parser reads a lone '-' as 0 and '- 1' as one number.
+    """
+    if isinstance(text, np.ndarray):
+        text = text.tobytes()
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", DeprecationWarning)
+        try:
+            return np.fromstring(text, dtype=dtype, sep=" ")
+        except (ValueError, DeprecationWarning):
+            return None
+
+
+@njit(cache=True, nogil=True)
+def _line_kernel(buf):
+    n_lines = 0
+    for i in range(buf.shape[0]):
+        if buf[i] == NL:
+            n_lines += 1
+    starts = np.empty(n_lines, np.int64)
+    ends = np.empty(n_lines, np.int64)
+    lone_cr = False
+    k = 0
+    start = 0
+    cut = -1
+    for i in range(buf.shape[0]):
+        c = buf[i]
+        if c == NL:
+            end = i
+            if end > start and buf[end - 1] == CR:
+                end -= 1
+            starts[k] = start
+            ends[k] = end if cut < 0 else cut
+            k += 1
+            start = i + 1
+            cut = -1
+        elif c == HASH:
+            if cut < 0 and i > start and (buf[i - 1] == SPACE or buf[i - 1] == TAB):
+                cut = i
+        elif c == CR:
+            if i + 1 >= buf.shape[0] or buf[i + 1] != NL:
+                lone_cr = True
+    return starts, ends, lone_cr
+
+
+def line_table(buf: np.ndarray) -> tuple[np.ndarray, np.ndarray, bool]:
+    """(starts, ends, lone_cr) of the LF- or CRLF-ended lines of ``buf`` (uint8, ending
+    with LF: callers append one): ends exclusive, before the CR, and before a trailing
+    comment (a '#' after a space or tab); lone_cr when some CR is not part of a CRLF."""
+    return _line_kernel(buf)
+
+
+@njit(cache=True, nogil=True)
+def _gather_kernel(buf, starts, ends):
+    total = 0
+    for i in range(starts.shape[0]):
+        total += ends[i] - starts[i] + 1
+    out = np.empty(total, np.uint8)
+    pos = 0
+    for i in range(starts.shape[0]):
+        for j in range(starts[i], ends[i]):
+            out[pos] = buf[j]
+            pos += 1
+        out[pos] = NL
+        pos += 1
+    return out
+
+
+def gather(buf: np.ndarray, starts: np.ndarray, ends: np.ndarray) -> np.ndarray:
+    """The bytes buf[starts[i]:ends[i]] of every line, each followed by LF, as one uint8
+    array (a compiled copy: no Python loop per line)."""
+    return _gather_kernel(buf, np.ascontiguousarray(starts, np.int64), np.ascontiguousarray(ends, np.int64))
+
+
+@njit(cache=True, nogil=True)
+def _count_kernel(buf, starts, ends):
+    counts = np.zeros(starts.shape[0], np.int64)
+    for i in range(starts.shape[0]):
+        inside = False
+        n = 0
+        for j in range(starts[i], ends[i]):
+            c = buf[j]
+            blank = c == SPACE or c == TAB or c == CR
+            if not blank and not inside:
+                n += 1
+            inside = not blank
+        counts[i] = n
+    return counts
+
+
+def numbers_per_line(
+    buf: np.ndarray, starts: np.ndarray, ends: np.ndarray, dtype
+) -> tuple[np.ndarray, np.ndarray] | None:
+    """All numbers of the line bodies buf[starts[i]:ends[i]] and the count of each line;
+    None unless every token (space, tab or CR separated) is exactly one number."""
+    starts = np.ascontiguousarray(starts, np.int64)
+    ends = np.ascontiguousarray(ends, np.int64)
+    counts = _count_kernel(buf, starts, ends)
+    values = parse_numbers(_gather_kernel(buf, starts, ends), dtype)
+    if values is None or len(values) != int(counts.sum()):
+        return None
+    return values, counts
+
+
+@njit(cache=True, nogil=True)
+def _index_kernel(buf, starts, ends):
+    """OBJ corners of face line bodies: (status, sizes, vertex, normal, all_normals).
+
+    A corner is INT, INT/[INT], INT//[INT] or INT/INT/[INT] (INT: [+-]digits, no
+    overflow), corners separated by spaces, tabs or CRs. status 0: read; 1: something
+    else (the line reader names it).
+    """
+    n_faces = starts.shape[0]
+    sizes = np.zeros(n_faces, np.int64)
+    total = 0
+    for f in range(n_faces):  # corners per face
+        inside = False
+        for j in range(starts[f], ends[f]):
+            c = buf[j]
+            blank = c == SPACE or c == TAB or c == CR
+            if not blank and not inside:
+                sizes[f] += 1
+            inside = not blank
+        total += sizes[f]
+    vertex = np.zeros(total, np.int64)
+    normal = np.zeros(total, np.int64)
+    all_normals = True
+    k = 0
+    limit = np.int64(922337203685477580)  # parsing stops before 10 * limit + 9 overflows
+    for f in range(n_faces):
+        j, e = starts[f], ends[f]
+        while j < e:
+            c = buf[j]
+            if c == SPACE or c == TAB or c == CR:
+                j += 1
+                continue
+            # one corner: up to three parts separated by '/'
+            part = 0
+            has = np.zeros(3, np.bool_)
+            vals = np.zeros(3, np.int64)
+            while True:
+                neg = False
+                if j < e and (buf[j] == 43 or buf[j] == 45):  # + -
+                    neg = buf[j] == 45
+                    j += 1
+                    if j >= e or not (48 <= buf[j] <= 57):
+                        return 1, sizes, vertex, normal, False
+                value = np.int64(0)
+                while j < e and 48 <= buf[j] <= 57:
+                    if value > limit:
+                        return 1, sizes, vertex, normal, False
+                    value = value * 10 + (buf[j] - 48)
+                    has[part] = True
+                    j += 1
+                vals[part] = -value if neg else value
+                if j < e and buf[j] == SLASH:
+                    part += 1
+                    if part > 2:
+                        return 1, sizes, vertex, normal, False
+                    j += 1
+                    continue
+                break
+            if j < e and not (buf[j] == SPACE or buf[j] == TAB or buf[j] == CR):
+                return 1, sizes, vertex, normal, False
+            if not has[0]:
+                return 1, sizes, vertex, normal, False
+            vertex[k] = vals[0]
+            if has[2]:
+                normal[k] = vals[2]
+            else:
+                all_normals = False
+            k += 1
+    return 0, sizes, vertex, normal, all_normals
+
+
+def obj_corners(buf: np.ndarray, starts: np.ndarray, ends: np.ndarray):
+    """(sizes, vertex indices, normal indices or None) of OBJ face line bodies, as written
+    (1-based or negative); None when some corner is not a plain integer form."""
+    status, sizes, vertex, normal, all_normals = _index_kernel(
+        buf, np.ascontiguousarray(starts, np.int64), np.ascontiguousarray(ends, np.int64)
+    )
+    if status:
+        return None
+    return sizes, vertex, (normal if all_normals and len(vertex) else None)

@@ -1,8 +1,14 @@
-"""Compiled text formatting of numbers for the OBJ writer.
+"""Text formatting of numbers for the OBJ writer.
 
 Python's ``%`` formatting costs about 0.1 us per number and numpy has no vectorized
-integer-to-text; a 1.3 M-face OBJ has 8 M numbers. These kernels write the digits
-straight into a byte buffer (measured: 0.2 s -> 0.02 s for 327,680 faces).
+integer-to-text; a 1.3 M-face OBJ has 8 M numbers. The compiled kernels write the digits
+of indices and of fixed-point normals straight into a byte buffer (measured: 0.2 s ->
+0.02 s for 327,680 faces).
+
+Positions are not fixed-point: they need the shortest decimal that reads back as the
+same float64, which takes exact (big-integer) arithmetic to find. That is Python's float
+repr (David Gay's correctly rounded dtoa), run by ``%`` formatting over the whole array
+in C (:func:`shortest_lines`, about 0.5 us per number).
 """
 
 from __future__ import annotations
@@ -84,5 +90,21 @@ def fixed_lines(prefix: str, values: np.ndarray, decimals: int = 6) -> bytes:
     values : (N, M) float64, each of magnitude below 1e12 (normals, here)
     """
     values = np.ascontiguousarray(values, dtype=np.float64)
-    assert np.isfinite(values).all() and (np.abs(values) < 1e12).all()
+    if not (np.isfinite(values).all() and (np.abs(values) < 1e12).all()):
+        raise ValueError("fixed_lines takes finite numbers below 1e12 in magnitude")
     return _fixed_kernel(values, decimals, np.frombuffer(prefix.encode("ascii"), np.uint8)).tobytes()
+
+
+def shortest_lines(prefix: str, values: np.ndarray) -> bytes:
+    """One line per row: prefix then the row's numbers, each the shortest decimal that
+    reads back as the same float64 (``repr``: '0.1', '4512345.678912', '1e+300',
+    '5e-324', '-0.0'), space separated.
+
+    values : (N, M) float64, finite
+    """
+    values = np.asarray(values, dtype=np.float64)
+    if values.ndim != 2:
+        raise ValueError("shortest_lines takes an (N, M) array")
+    n, m = values.shape
+    line = prefix.replace("%", "%%") + " ".join(["%r"] * m) + "\n"
+    return ((line * n) % tuple(values.ravel().tolist())).encode("ascii")
