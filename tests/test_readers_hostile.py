@@ -220,3 +220,74 @@ def test_obj_writer_refuses_non_finite_positions(tmp_path):
     mesh.vertices[1, 0] = np.inf
     with pytest.raises(PhongError, match="not finite"):
         save_mesh(tmp_path / "i.obj", mesh, result)
+
+
+# ----------------------------------------------------------------------------- OFF
+
+OFF_TRI = "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"
+
+
+@pytest.mark.parametrize(
+    ("content", "parts"),
+    [
+        ("OFF\n-3 1 0\n0 0 0\n", ("n.off:2:", "negative")),
+        ("OFF\n3 -1 0\n0 0 0\n1 0 0\n0 1 0\n", ("n.off:2:", "negative")),
+        ("OFF -3 1 0\n", ("n.off:1:", "negative")),
+        ("OFF\n3 1 0\n0 0 0\n1 0 0\n", ("n.off:4:", "file ends after 2 of 3 vertex lines")),
+        ("OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", ("n.off:6:", "1 of 2 face lines")),
+        ("OFF\n3000000000 1 0\n0 0 0\n", ("n.off:3:", "file ends")),
+        ("OFF\nthree 1 0\n", ("n.off:2:", "counts")),
+        ("OFF\n3\n", ("n.off:2:", "counts")),
+        ("OFF\n", ("n.off:1:", "file ends after the header")),
+        ("", ("n.off:1:", "empty file")),
+        ("OFF\n3 1 0\n0 0 x\n1 0 0\n0 1 0\n3 0 1 2\n", ("n.off:3:", "vertex '0 0 x'")),
+        ("OFF\n3 1 0\n0 0\n1 0 0\n0 1 0\n3 0 1 2\n", ("n.off:3:", "expected three numbers")),
+        ("OFF\n3 1 0\n0 0 nan\n1 0 0\n0 1 0\n3 0 1 2\n", ("n.off:3:", "not finite")),
+        ("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n", ("n.off:6:", "out of range", "3, expected 0..2")),
+        ("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 -1 2\n", ("n.off:6:", "out of range")),
+        ("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n2 0 1\n", ("n.off:6:", "2 corners, expected at least 3")),
+        ("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1\n", ("n.off:6:", "2 indices, expected 3")),
+        ("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 x\n", ("n.off:6:", "integers")),
+        ("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2.0\n", ("n.off:6:", "integers")),
+        ("OFF\n3 0 0\n0 0 0\n1 0 0\n0 1 0\n", ("n.off: no faces",)),
+        ("4OFF\n3 1 0\n0 0 0 1\n1 0 0 1\n0 1 0 1\n3 0 1 2\n", ("n.off:1:", "4-dimensional")),
+        ("OFF BINARY\n", ("n.off:1:", "binary OFF")),
+        ("PLY\n", ("n.off:1:", "expected 'OFF'")),
+    ],
+)
+def test_off_hostile(tmp_path, content, parts):
+    refused(write(tmp_path, "n.off", content), *parts)
+
+
+@pytest.mark.parametrize(
+    "content",
+    [
+        OFF_TRI,
+        "\ufeff" + OFF_TRI,
+        OFF_TRI.replace("\n", "\r\n"),
+        OFF_TRI.replace("\n", "\r"),
+        "# lead\nOFF # header\n3 1 0 # counts\n\n0 0 0 # v0\n1 0 0\n0 1 0 0.5 0.5 0.5 1\n3 0 1 2 255 0 0\n",
+        "OFF 3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2 0.5 0.25 0.125\n",  # float colour: the line reader
+        "COFF\n3 1\n0 0 0 1 1 1 1\n1 0 0 1 1 1 1\n0 1 0 1 1 1 1\n3 0 1 2\n",
+    ],
+)
+def test_off_valid_variants(tmp_path, content):
+    mesh = load_mesh(write(tmp_path, "v.off", content))
+    assert mesh.faces_list() == [[0, 1, 2]]
+    np.testing.assert_array_equal(mesh.vertices, [[0, 0, 0], [1, 0, 0], [0, 1, 0]])
+
+
+def test_off_fast_path_equals_line_reader(tmp_path):
+    from app.meshio import off
+
+    rng = np.random.default_rng(3)
+    v = rng.standard_normal((40, 3))
+    faces = [rng.choice(40, int(rng.integers(3, 7)), replace=False) for _ in range(30)]
+    text = "OFF\n40 30 0\n" + "".join(f"{a!r} {b!r} {c!r}\n" for a, b, c in v.tolist())
+    text += "".join(f"{len(f)} {' '.join(map(str, f))}\n" for f in faces)
+    raw = text.encode()
+    fast = off._read_vectorized("f.off", raw)
+    assert fast is not None
+    slow = off._read_lines("f.off", raw)
+    assert_same_mesh(fast, slow)
+    np.testing.assert_array_equal(fast.vertices, v)
