@@ -4,6 +4,7 @@ The hostile files are made here, in tmp_path. Every refusal is a MeshError (a Ph
 naming the file and, where there is one, the line; never a traceback of another kind.
 """
 
+import struct
 import warnings
 
 import numpy as np
@@ -291,3 +292,199 @@ def test_off_fast_path_equals_line_reader(tmp_path):
     slow = off._read_lines("f.off", raw)
     assert_same_mesh(fast, slow)
     np.testing.assert_array_equal(fast.vertices, v)
+
+
+# ----------------------------------------------------------------------------- PLY
+
+
+def ply_header(fmt, elements, comments=()):
+    """elements: (name, count, ["float x", "list uchar int vertex_indices", ...])."""
+    lines = ["ply", f"format {fmt} 1.0", *(f"comment {c}" for c in comments)]
+    for name, count, props in elements:
+        lines.append(f"element {name} {count}")
+        lines += [f"property {p}" for p in props]
+    return ("\n".join([*lines, "end_header"]) + "\n").encode()
+
+
+def binary_faces(faces, endian="<", count="u1", index="i4"):
+    out = b""
+    for f in faces:
+        out += np.array([len(f)], endian + count).tobytes() + np.array(f, endian + index).tobytes()
+    return out
+
+
+VERTS = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [2, 0, 0], [2, 1, 0]], float)
+XYZ = ["float x", "float y", "float z"]
+
+
+def test_ply_list_property_on_the_vertex_element(tmp_path):
+    rng = np.random.default_rng(0)
+    props = ["uchar flags", "double x", "list uchar float uv", "float y", "short z", "list int uchar junk"]
+    body = b""
+    for x, y, z in VERTS:
+        k = int(rng.integers(0, 4))
+        body += struct.pack("<Bd", 1, x) + struct.pack("<B", k) + np.zeros(k, "<f4").tobytes()
+        body += struct.pack("<fh", y, int(z)) + struct.pack("<i", 2) + b"\x07\x07"
+    body += binary_faces([[0, 1, 2, 3], [1, 4, 5, 2]])
+    head = ply_header("binary_little_endian", [("vertex", 6, props), ("face", 2, ["list uchar int vertex_indices"])])
+    mesh = load_mesh(write(tmp_path, "lv.ply", head + body))
+    np.testing.assert_array_equal(mesh.vertices, VERTS)
+    assert mesh.faces_list() == [[0, 1, 2, 3], [1, 4, 5, 2]]
+    # the same in ASCII
+    lines = "".join(f"1 {x} 2 0.5 0.5 {y} {int(z)} 0\n" for x, y, z in VERTS) + "4 0 1 2 3\n4 1 4 5 2\n"
+    head = ply_header("ascii", [("vertex", 6, props), ("face", 2, ["list uchar int vertex_indices"])])
+    mesh = load_mesh(write(tmp_path, "la.ply", head + lines.encode()))
+    np.testing.assert_array_equal(mesh.vertices, VERTS)
+    assert mesh.faces_list() == [[0, 1, 2, 3], [1, 4, 5, 2]]
+
+
+@pytest.mark.parametrize("fmt", ["ascii", "binary_little_endian", "binary_big_endian"])
+def test_ply_comment_with_end_header_and_extra_elements(tmp_path, fmt):
+    e = ">" if fmt.endswith("big_endian") else "<"
+    els = [
+        ("material", 2, ["uchar r", "list uchar float spec"]),
+        ("vertex", 6, [*XYZ, "float nx", "float ny", "float nz"]),
+        ("face", 2, ["uchar flag", "list int uint vertex_indices", "list uchar float texcoord"]),
+        ("edge", 1, ["int a", "int b"]),
+    ]
+    head = ply_header(fmt, els, comments=["end_header", "made by hand; end_header here too"])
+    faces = [[0, 1, 2, 3], [1, 4, 5]]
+    if fmt == "ascii":
+        body = "1 0\n2 1 0.5\n" + "".join(f"{x} {y} {z} 0 0 1\n" for x, y, z in VERTS)
+        body += "7 4 0 1 2 3 2 0 0\n7 3 1 4 5 0\n" + "0 1\n"
+        body = body.encode()
+    else:
+        body = struct.pack(e + "BB", 1, 0) + struct.pack(e + "BBf", 2, 1, 0.5)
+        body += np.concatenate([VERTS, np.tile([0, 0, 1.0], (6, 1))], axis=1).astype(e + "f4").tobytes()
+        for f in faces:
+            body += struct.pack(e + "B", 7) + binary_faces([f], e, "i4", "u4") + struct.pack(e + "B", 0)
+        body += struct.pack(e + "ii", 0, 1)
+    mesh = load_mesh(write(tmp_path, "c.ply", head + body))
+    np.testing.assert_array_equal(mesh.vertices, VERTS)
+    assert mesh.faces_list() == faces
+    np.testing.assert_array_equal(mesh.corner_normals, np.tile([0, 0, 1.0], (7, 1)))
+
+
+def test_ply_binary_truncation_names_element_and_missing_bytes(tmp_path):
+    els = [("vertex", 6, XYZ), ("face", 2, ["list uchar int vertex_indices"])]
+    full = (
+        ply_header("binary_little_endian", els)
+        + VERTS.astype("<f4").tobytes()
+        + binary_faces([[0, 1, 2, 3], [1, 4, 5]])
+    )
+    head_len = len(ply_header("binary_little_endian", els))
+    msg = refused(write(tmp_path, "t.ply", full[: head_len + 50]), "element 'vertex'", "22 bytes missing")
+    assert "72 bytes" in msg
+    refused(write(tmp_path, "u.ply", full[:-5]), "element 'face'", "record 1 of 2", "at least 5 bytes missing")
+    refused(write(tmp_path, "v.ply", full[:-13]), "element 'face'", "record 1 of 2", "at least 1 bytes missing")
+    huge = ply_header("binary_little_endian", [("vertex", 6, XYZ), ("face", 10**15, ["list uchar int vertex_indices"])])
+    refused(write(tmp_path, "w.ply", huge + VERTS.astype("<f4").tobytes()), "element 'face'", "at least")
+
+
+def test_ply_tristrips_become_triangles(tmp_path):
+    strips = [[0, 1, 2, 3, -1, 3, 4, 5], [0, 1, 2, 2, 3, 3, 4, 5]]  # a restart; degenerate joints
+    els = [("vertex", 6, XYZ), ("tristrips", 2, ["list int int vertex_indices"])]
+    body = VERTS.astype("<f4").tobytes() + binary_faces(strips, "<", "i4", "i4")
+    mesh = load_mesh(write(tmp_path, "s.ply", ply_header("binary_little_endian", els) + body))
+    want = [[0, 1, 2], [2, 1, 3], [3, 4, 5], [0, 1, 2], [4, 3, 5]]  # joints keep the parity
+    assert mesh.faces_list() == want
+    text = "".join(f"{x} {y} {z}\n" for x, y, z in VERTS)
+    text += "".join(f"{len(s)} {' '.join(map(str, s))}\n" for s in strips)
+    mesh = load_mesh(write(tmp_path, "a.ply", ply_header("ascii", els) + text.encode()))
+    assert mesh.faces_list() == want
+    # the strips' triangles agree: one class, no flipped face, on a strip over a grid
+    grid = np.array([[x, y, 0] for x in range(5) for y in (0, 1)], float)
+    strip = [k for x in range(5) for k in (2 * x, 2 * x + 1)]
+    body = grid.astype("<f4").tobytes() + binary_faces([strip], "<", "i4", "i4")
+    els = [("vertex", 10, XYZ), ("tristrips", 1, ["list int int vertex_indices"])]
+    mesh = load_mesh(write(tmp_path, "g.ply", ply_header("binary_little_endian", els) + body))
+    r = compute_normals(mesh)
+    assert mesh.n_faces == 8 and r.stats["classes"] == 1 and r.stats["flipped_faces"] == 0
+    bad = (
+        ply_header("binary_little_endian", els)
+        + grid.astype("<f4").tobytes()
+        + binary_faces([[0, 1, 22]], "<", "i4", "i4")
+    )
+    refused(write(tmp_path, "b.ply", bad), "uses vertex 22")
+
+
+@pytest.mark.parametrize(
+    ("header", "parts"),
+    [
+        (b"plyx\n", ("h.ply:1:", "'ply'")),
+        (b"ply\nformat ascii 1.0\nelement vertex 1\n", ("h.ply:4:", "inside the header")),
+        (b"ply\nformat ascii 1.0\nproperty float x\nend_header\n", ("h.ply:3:", "before any 'element'")),
+        (b"ply\nformat ascii 1.0\nelement vertex -1\nend_header\n", ("h.ply:3:", "COUNT >= 0")),
+        (b"ply\nformat ascii 1.0\nelement vertex 1\nproperty quad x\nend_header\n", ("h.ply:4:", "TYPE")),
+        (b"ply\nformat ascii 1.0\nelement face 1\nproperty list float int vertex_indices\nend_header\n",
+         ("h.ply:4:", "list count must be an integer")),
+        (b"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float x\nend_header\n",
+         ("h.ply:5:", "declared twice")),
+        (b"ply\nformat binary_middle_endian 1.0\nend_header\n", ("h.ply:2:", "format")),
+        (b"ply\nelement vertex 0\nend_header\n", ("h.ply:2:", "no 'format'")),
+        (b"ply\nformat ascii 1.0\nhello\nend_header\n", ("h.ply:3:", "'hello'")),
+        (b"ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nelement face 1\n"
+         b"property list uchar int vertex_indices\nend_header\n", ("h.ply:", "no property 'z'")),
+        (b"ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+         b"element face 1\nproperty list uchar float vertex_indices\nend_header\n", ("h.ply:", "float type")),
+    ],
+)  # fmt: skip
+def test_ply_bad_headers(tmp_path, header, parts):
+    refused(write(tmp_path, "h.ply", header), *parts)
+
+
+@pytest.mark.parametrize(
+    ("body", "parts"),
+    [
+        ("0 0 0\n1 0 0\n0 1 0\n", ("a.ply:", "file ends inside element 'face': 0 of 1")),
+        ("0 0 0\n1 0 0\n0 1 0\n2 0 1\n", ("a.ply:13:", "face 0 has 2 corners")),
+        ("0 0 0\n1 0 0\n0 1 0\n3 0 1\n", ("a.ply:13:", "lists 3 items, the line has 2")),
+        ("0 0 0\n1 0 0\n0 1 0\n3 0 1 2 9\n", ("a.ply:13:", "5 numbers, expected 4")),
+        ("0 0 0\n1 0 0\n0 1 0\n3 0 1 5\n", ("a.ply:13:", "face 0 uses vertex 5")),
+        ("0 0 0\n1 0 x\n0 1 0\n3 0 1 2\n", ("a.ply:11:", "'x' is not a number")),
+        ("0 0 0\n1 0\n0 1 0\n3 0 1 2\n", ("a.ply:", "element 'vertex'")),
+        ("0 0 0\n1 0 inf\n0 1 0\n3 0 1 2\n", ("a.ply:11:", "vertex 1", "finite")),
+        ("0 0 0\n1 0 0\n0 1 0\n-3 0 1 2\n", ("a.ply:13:", "list length -3")),
+        ("0 0 0\n1 0 0\n0 1 0\n3 0 1 2.5\n", ("a.ply:13:", "index 2.5")),
+    ],
+)
+def test_ply_bad_ascii_bodies(tmp_path, body, parts):
+    head = ply_header("ascii", [("vertex", 3, XYZ), ("face", 1, ["list uchar int vertex_indices"])])
+    refused(write(tmp_path, "a.ply", head + body.encode()), *parts)
+
+
+def test_ply_binary_bad_faces(tmp_path):
+    els = [("vertex", 6, XYZ), ("face", 2, ["list char int vertex_indices"])]
+    head = ply_header("binary_little_endian", els) + VERTS.astype("<f4").tobytes()
+    refused(write(tmp_path, "a.ply", head + binary_faces([[0, 1, 2], [0, 1, 9]], count="i1")), "face 1 uses vertex 9")
+    refused(write(tmp_path, "b.ply", head + binary_faces([[0, 1, 2], [0, 1]], count="i1")), "face 1 has 2 corners")
+    bad = head + binary_faces([[0, 1, 2]], count="i1") + b"\xff" + b"\0" * 12
+    refused(write(tmp_path, "c.ply", bad), "record 1", "negative list length")
+
+
+# ----------------------------------------------------------------------------- float32 outputs
+
+
+def test_ply_and_glb_outputs_never_write_inf(tmp_path):
+    v = np.array([[0, 0, 0], [1e39, 0, 0], [0, 1e-45, 0], [4512345.678912, 1, 2]])
+    mesh = PolygonMesh.from_faces(v, [[0, 1, 2, 3]])
+    with np.errstate(all="ignore"):
+        result = compute_normals(mesh)
+    save_mesh(tmp_path / "big.ply", mesh, result)
+    assert b"property double x" in (tmp_path / "big.ply").read_bytes()[:400]
+    back = load_mesh(tmp_path / "big.ply")
+    np.testing.assert_array_equal(back.vertices[back.corner_vertices], v)
+    with pytest.raises(PhongError, match=r"big\.glb: vertex position .* float32"):
+        save_mesh(tmp_path / "big.glb", mesh, result)
+    assert not (tmp_path / "big.glb").exists()
+    small = PolygonMesh.from_faces([[0, 0, 0], [1, 0, 0], [0, 1e-30, 0]], [[0, 1, 2]])
+    save_mesh(tmp_path / "small.ply", small, compute_normals(small))
+    assert b"property float x" in (tmp_path / "small.ply").read_bytes()[:400]
+
+
+def test_ply_writer_faces_of_more_than_255_corners(tmp_path):
+    k = 300
+    t = np.linspace(0, 2 * np.pi, k, endpoint=False)
+    mesh = PolygonMesh.from_faces(np.stack([np.cos(t), np.sin(t), 0 * t], axis=1), [list(range(k))])
+    save_mesh(tmp_path / "p.ply", mesh, compute_normals(mesh))
+    assert load_mesh(tmp_path / "p.ply").face_sizes.tolist() == [k]

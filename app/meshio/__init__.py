@@ -75,10 +75,32 @@ def save_mesh(path: str | Path, mesh: PolygonMesh, result) -> None:
 
 
 def write_glb(path, positions, normals, face_offsets, corners) -> None:
-    """Binary glTF through trimesh; glTF holds triangles only, so polygons are fanned."""
+    """Binary glTF through trimesh; glTF holds triangles only, so polygons are fanned.
+
+    glTF stores positions as float32: a coordinate that float32 cannot hold (beyond
+    3.4e38, or a non-zero one below 1.2e-38) is a PhongError naming the output, not an
+    inf or a 0 in the file (.obj keeps every float64, .ply switches to double).
+    """
     import trimesh
 
     from app.meshio.atomic import atomic_output
+    from app.meshio.ply import fits_float32
+
+    positions = np.asarray(positions, dtype=np.float64)
+    normals = np.asarray(normals, dtype=np.float64)
+    for what, values in (("vertex position", positions), ("normal", normals)):
+        bad = np.flatnonzero(~np.isfinite(values).all(axis=1))
+        if len(bad):
+            raise PhongError(f"{path}: cannot write {what} {int(bad[0])} = {values[bad[0]].tolist()}, not finite")
+    if not fits_float32(positions):
+        tiny = np.finfo(np.float32).tiny
+        with np.errstate(over="ignore"):
+            f = np.abs(positions.astype(np.float32))
+        bad = np.flatnonzero((~np.isfinite(f) | ((f < tiny) & (positions != 0))).any(axis=1))
+        raise PhongError(
+            f"{path}: vertex position {int(bad[0])} = {positions[bad[0]].tolist()} does not fit glTF's float32"
+            " (magnitudes 1.2e-38 .. 3.4e38 or 0); write .obj (float64) or .ply (double) instead"
+        )
 
     tri = fan_triangles(face_offsets, corners)
     mesh = trimesh.Trimesh(positions, tri, vertex_normals=normals, process=False)
