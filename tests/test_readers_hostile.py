@@ -462,6 +462,57 @@ def test_ply_binary_bad_faces(tmp_path):
     refused(write(tmp_path, "c.ply", bad), "record 1", "negative list length")
 
 
+# ----------------------------------------------------------------------------- STL
+
+
+def binary_stl(tris, count=None):
+    data = b"solid but binary".ljust(80, b"\0") + struct.pack("<I", len(tris) if count is None else count)
+    for t in tris:
+        data += struct.pack("<12fH", 0, 0, 0, *np.ravel(t), 0)
+    return data
+
+
+STL_TRIS = [[[0, 0, 0], [1, 0, 0], [0, 1, 0]], [[1, 0, 0], [1, 1, 0], [0, 1, 0]]]
+FACET = "facet normal 0 0 1\n outer loop\n  vertex {}\n  vertex {}\n  vertex {}\n endloop\nendfacet\n"
+
+
+def ascii_stl(tris, end="endsolid t\n"):
+    return "solid t\n" + "".join(FACET.format(*(" ".join(map(str, p)) for p in t)) for t in tris) + end
+
+
+def test_stl_ascii_cut_short_is_refused_where_it_stops(tmp_path):
+    text = ascii_stl(STL_TRIS)
+    assert load_mesh(write(tmp_path, "ok.stl", text)).n_faces == 2
+    refused(write(tmp_path, "a.stl", ascii_stl(STL_TRIS, end="")), "a.stl:15:", "file ends", "'endsolid'")
+    lines = text.splitlines(keepends=True)
+    refused(write(tmp_path, "b.stl", "".join(lines[:11])), "b.stl:11:", "file ends", "'vertex'")
+    refused(write(tmp_path, "c.stl", "".join(lines[:13])), "c.stl:13:", "file ends", "'endloop'")
+    refused(write(tmp_path, "c.stl", "".join(lines[:14])), "c.stl:14:", "file ends", "'endfacet'")
+    refused(write(tmp_path, "d.stl", "".join(lines[:4] + lines[5:])), "d.stl:6:", "found 'endloop'", "'vertex'")
+    refused(write(tmp_path, "e.stl", text.replace("vertex 1 1 0", "vertex 1 1")), "e.stl:12:", "three numbers")
+    refused(write(tmp_path, "f.stl", text.replace("vertex 1 1 0", "vertex 1 1 nan")), "f.stl:12:", "not finite")
+    refused(write(tmp_path, "g.stl", text.replace("endloop", "endlop", 1)), "g.stl:7:", "no STL keyword")
+    refused(write(tmp_path, "h.stl", "solid t\nendsolid t\n"), "h.stl: no faces")
+
+
+def test_stl_ascii_variants(tmp_path):
+    text = ascii_stl(STL_TRIS)
+    variants = [text.replace("\n", "\r\n"), text.upper(), "\ufeff" + text, text + ascii_stl(STL_TRIS[:1])]
+    for variant in [*variants, text.replace("endsolid t\n", "endsolid t")]:
+        mesh = load_mesh(write(tmp_path, "v.stl", variant))
+        assert mesh.n_vertices == 4 and mesh.n_faces in (2, 3)
+
+
+def test_stl_binary_size_must_match_its_count(tmp_path):
+    assert load_mesh(write(tmp_path, "ok.stl", binary_stl(STL_TRIS))).n_faces == 2
+    refused(write(tmp_path, "a.stl", binary_stl(STL_TRIS, count=3)), "a.stl:", "counts 3 triangles", "184", "cut short")
+    refused(write(tmp_path, "b.stl", binary_stl(STL_TRIS)[:-1]), "b.stl:", "counts 2 triangles", "183 bytes")
+    refused(write(tmp_path, "c.stl", binary_stl(STL_TRIS) + b"\0"), "c.stl:", "counts 2 triangles", "longer")
+    refused(write(tmp_path, "d.stl", binary_stl([])), "d.stl: no faces")
+    nan = binary_stl([[[0, 0, 0], [1, 0, np.nan], [0, 1, 0]]])
+    refused(write(tmp_path, "e.stl", nan), "e.stl: facet 0: vertex", "not finite")
+
+
 # ----------------------------------------------------------------------------- float32 outputs
 
 
