@@ -539,3 +539,89 @@ def test_ply_writer_faces_of_more_than_255_corners(tmp_path):
     mesh = PolygonMesh.from_faces(np.stack([np.cos(t), np.sin(t), 0 * t], axis=1), [list(range(k))])
     save_mesh(tmp_path / "p.ply", mesh, compute_normals(mesh))
     assert load_mesh(tmp_path / "p.ply").face_sizes.tolist() == [k]
+
+
+# ----------------------------------------------------------------------------- fuzz
+
+
+def fuzz_seeds():
+    """Small valid files of every reader's kinds."""
+    obj_text = (
+        "# fuzz\nmtllib x.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0 0.5 0.5 0.5\nv 0 1 0\nvt 0 0\nvn 0 0 1\n"
+        "g a\nusemtl m\ns 1\nf 1/1/1 2/1/1 3/1/1 4/1/1\ns off\nf 1//1 3//1 4//1 # c\nf -4 -3 -1\n"
+    )
+    off_text = "OFF\n# c\n4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0 1 1 1 1\n3 0 1 2\n4 0 1 2 3 255 0 0\n"
+    els = [("vertex", 4, [*XYZ, "list uchar float uv"]), ("face", 2, ["list uchar int vertex_indices"])]
+    ply_ascii = ply_header("ascii", els) + b"0 0 0 0\n1 0 0 1 0.5\n1 1 0 0\n0 1 0 2 1 1\n3 0 1 2\n4 0 1 2 3\n"
+    body = b""
+    for k, p in enumerate(VERTS[:4]):
+        body += p.astype("<f4").tobytes() + bytes([k % 2]) + b"\0\0\0\0" * (k % 2)
+    ply_binary = ply_header("binary_little_endian", els) + body + binary_faces([[0, 1, 2], [0, 1, 2, 3]])
+    strips = ply_header("binary_big_endian", [("vertex", 6, XYZ), ("tristrips", 1, ["list int int vertex_indices"])])
+    strips += VERTS.astype(">f4").tobytes() + binary_faces([[0, 1, 2, 3, -1, 3, 4, 5]], ">", "i4", "i4")
+    return [
+        ("f.obj", obj_text.encode()),
+        ("f.off", off_text.encode()),
+        ("a.ply", ply_ascii),
+        ("b.ply", ply_binary),
+        ("s.ply", strips),
+        ("a.stl", ascii_stl(STL_TRIS).encode()),
+        ("b.stl", binary_stl(STL_TRIS)),
+    ]
+
+
+MAXOPS = 4
+
+
+def mutate(rng, data: bytes) -> bytes:
+    b = bytearray(data)
+    interesting = b"-/#\\\r\n .e0x9\0\xff\t+"
+    for _ in range(int(rng.integers(1, MAXOPS))):
+        op = int(rng.integers(0, 5))
+        k = int(rng.integers(0, max(len(b), 1)))
+        if op == 0:
+            del b[k:]
+        elif op == 1 and b:
+            b[k % len(b)] = int(rng.integers(0, 256))
+        elif op == 2 and b:
+            b[k % len(b)] = interesting[int(rng.integers(0, len(interesting)))]
+        elif op == 3:
+            b[k:k] = bytes(rng.integers(0, 256, int(rng.integers(1, 6)), dtype=np.uint8))
+        else:
+            j = int(rng.integers(k, len(b) + 1))
+            b[k:k] = b[k:j]
+    return bytes(b)
+
+
+def test_fuzzed_files_give_a_mesh_or_a_phong_error(tmp_path):
+    """Random truncations, byte flips, insertions and duplications of small valid files:
+    load_mesh returns a mesh (which the normals pass takes) or raises a PhongError."""
+    import time
+
+    rng = np.random.default_rng(20240906)
+    seeds = fuzz_seeds()
+    for name, data in seeds:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # f.obj names a missing x.mtl
+            assert load_mesh(write(tmp_path, name, data)).n_faces >= 2, name
+    deadline = time.perf_counter() + 4.0
+    tried = 0
+    while time.perf_counter() < deadline and tried < 3000:
+        name, data = seeds[tried % len(seeds)]
+        bad = mutate(rng, data)
+        path = write(tmp_path, name, bad)
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                mesh = load_mesh(path)
+        except PhongError as exc:
+            assert "\n" not in str(exc)
+        except Exception as exc:
+            pytest.fail(f"{name} mutated to {bad!r}: {type(exc).__name__}: {exc}")
+        else:
+            assert np.isfinite(mesh.vertices).all()
+            with np.errstate(all="ignore"):
+                r = compute_normals(mesh)
+            assert np.isfinite(r.corner_normal).all(), bad
+        tried += 1
+    assert tried >= 200
