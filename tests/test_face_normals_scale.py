@@ -23,7 +23,7 @@ def test_triangle_has_the_same_normal_at_every_scale(scale, weights):
     want = np.cross(TRI[1] - TRI[0], TRI[2] - TRI[0])
     want /= np.linalg.norm(want)
     mesh = PolygonMesh.from_faces(TRI * scale, [[0, 1, 2]])
-    with np.errstate(over="ignore"):  # classes.py's volume epsilon of a 1e300 box overflows, harmlessly
+    with np.errstate(all="raise"):  # no overflow or underflow warning anywhere either
         r = compute_normals(mesh, weights=weights)
     for a in _all_arrays(r):
         assert np.isfinite(a).all()
@@ -68,3 +68,19 @@ def test_tiny_face_beside_a_huge_one_keeps_a_positive_area():
     fn = face_normals(PolygonMesh.from_faces(v, [[0, 1, 2], [3, 4, 5]]))
     assert not fn.degenerate.any() and (fn.area > 0).all()
     np.testing.assert_allclose(fn.unit, [[0, 0, 1], [0, 0, 1]], atol=1e-12)
+
+
+@pytest.mark.parametrize("scale", [1e-150, 1.0, 1e150, 1e300])
+def test_a_closed_mesh_faces_outward_at_every_scale(scale):
+    """The signed-volume rule of pass 2 holds at any size: the threshold it compares the
+    volume with is measured in the same frame as the volume."""
+    import trimesh
+
+    sphere = trimesh.creation.icosphere(subdivisions=1)
+    faces = np.array(sphere.faces)[:, ::-1]  # all inward in the input
+    mesh = PolygonMesh.from_faces(np.array(sphere.vertices) * scale, faces)
+    with np.errstate(all="raise"):
+        r = compute_normals(mesh)
+    assert (r.face_sign == -1).all(), "every face is flipped outward"
+    centres = np.array(sphere.vertices)[faces].mean(axis=1)
+    assert (np.einsum("ij,ij->i", centres, r.face_normal) > 0).all()

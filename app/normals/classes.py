@@ -78,7 +78,10 @@ def equivalence_classes(
 
     # Signed volume by the divergence theorem: V = 1/6 sum_f c_f . N_f (N_f Newell's vector).
     volume = np.bincount(face_class, weights=fn.volume_term * relative, minlength=n_classes)
+    # the threshold in the frame the volume terms are measured in (fn.frame_exponent), so the
+    # bounding box's volume neither overflows for a mesh in 1e150 units nor underflows in 1e-150
     extent = np.ptp(mesh.vertices, axis=0) if mesh.n_vertices else np.zeros(3)
+    extent = np.ldexp(extent, -fn.frame_exponent)
     vol_eps = VOLUME_EPS * max(float(np.prod(np.maximum(extent, 1e-300))), 1e-300)
     majority = np.bincount(face_class, weights=fn.area * relative, minlength=n_classes)
 
