@@ -305,11 +305,11 @@ def plot(path: Path, results: list[dict]) -> None:
         lines: dict = {}
         for r in res["rows"]:
             source = r["normals"] if r["crease"] is None else f"{r['normals']} {r['crease']:g}"
-            lines.setdefault((r["method"], source), []).append((r["faces"], r["mean_deg"]))
-        for (method, source), pts in sorted(lines.items()):
+            lines.setdefault((r["method"], source, r["normals"], r["crease"]), []).append((r["faces"], r["mean_deg"]))
+        for (method, source, normals, crease), pts in sorted(lines.items(), key=lambda kv: kv[0][:2]):
             pts.sort()
-            ax.plot(*zip(*pts), styles.get(source, "-."), marker="o", ms=3, color=colors[method],
-                    label=f"{method}, {source} normals")  # fmt: skip
+            label = f"{method}, {normals} normals" + ("" if crease is None else f", crease {crease:g}")
+            ax.plot(*zip(*pts), styles.get(source, "-."), marker="o", ms=3, color=colors[method], label=label)
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xlabel("faces of the decimated mesh")
