@@ -40,7 +40,7 @@ def test_fast_engine_equals_literal_one(path):
         ("cube4-shuffled.off", 6, 1, 1, False),  # 4 of 12 edges inconsistent: one quad flipped
         ("shared.STL", 24, 2, 0, False),  # two boxes sharing an edge: one class each
         ("halftunnel.off", 784, 1, 0, False),
-        ("suzanne.obj", 500, 3, 0, True),  # head and two eyes; folds at the eyes and ears
+        ("suzanne.obj", 500, 3, 0, True),  # head and two eyes; 12 corners at sharp folds
     ],
 )
 def test_known_topology(name, faces, classes, flipped, folds):
