@@ -83,15 +83,12 @@ def write_glb(path, positions, normals, face_offsets, corners) -> None:
     """
     import trimesh
 
-    from app.meshio.atomic import atomic_output
+    from app.meshio.atomic import atomic_output, require_finite
     from app.meshio.ply import fits_float32
 
     positions = np.asarray(positions, dtype=np.float64)
     normals = np.asarray(normals, dtype=np.float64)
-    for what, values in (("vertex position", positions), ("normal", normals)):
-        bad = np.flatnonzero(~np.isfinite(values).all(axis=1))
-        if len(bad):
-            raise PhongError(f"{path}: cannot write {what} {int(bad[0])} = {values[bad[0]].tolist()}, not finite")
+    require_finite(path, vertex_position=positions, normal=normals)
     if not fits_float32(positions):
         tiny = np.finfo(np.float32).tiny
         with np.errstate(over="ignore"):

@@ -155,6 +155,18 @@ def atomic_output(path: str | os.PathLike, mode: str = "wb"):
         yield fh
 
 
+def require_finite(path, **arrays) -> None:
+    """Raise PhongError naming the output and the first row of any ``name=(N, k) array``
+    that holds an inf or NaN (no writer puts one into a file)."""
+    import numpy as np
+
+    for name, values in arrays.items():
+        bad = np.flatnonzero(~np.isfinite(values).all(axis=1))
+        if len(bad):
+            what = name.replace("_", " ")
+            raise PhongError(f"{path}: cannot write {what} {int(bad[0])} = {values[bad[0]].tolist()}, not finite")
+
+
 def _remove(tmp: str) -> None:
     try:
         os.unlink(tmp)

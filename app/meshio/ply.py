@@ -21,9 +21,9 @@ from pathlib import Path
 import numpy as np
 from numba import njit
 
-from app.errors import MeshError, PhongError
+from app.errors import MeshError
 from app.mesh import PolygonMesh
-from app.meshio.atomic import atomic_output
+from app.meshio.atomic import atomic_output, require_finite
 from app.meshio.text import read_bytes, split_lines
 
 _TYPES = {
@@ -494,10 +494,7 @@ def write_ply(path, positions: np.ndarray, normals: np.ndarray, face_offsets: np
     """
     positions = np.asarray(positions, dtype=np.float64)
     normals = np.asarray(normals, dtype=np.float64)
-    for what, values in (("vertex position", positions), ("normal", normals)):
-        bad = np.flatnonzero(~np.isfinite(values).all(axis=1))
-        if len(bad):
-            raise PhongError(f"{path}: cannot write {what} {int(bad[0])} = {values[bad[0]].tolist()}, not finite")
+    require_finite(path, vertex_position=positions, normal=normals)
     n, f = len(positions), len(face_offsets) - 1
     pos_type = "f4" if fits_float32(positions) else "f8"
     sizes = np.diff(face_offsets)
