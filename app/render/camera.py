@@ -4,7 +4,9 @@
 side; EL = 90 looks straight down -y. ``--up z`` (CAD, STL) or ``--up x`` turns the same
 orbit so that axis is up: with z up, AZ = 0, EL = 0 looks along +y from the -y side (the
 front view of a Z-up modeller). The camera sits on the bounding sphere's axis at the
-distance where the sphere fills the narrower side of the frame.
+distance where the sphere fills the narrower side of the frame; ``--projection
+orthographic`` keeps that eye and frames the same sphere with parallel rays (the view
+volume's narrower side is the sphere's diameter times MARGIN).
 """
 
 from __future__ import annotations
@@ -15,11 +17,17 @@ import numpy as np
 
 FOV_Y_DEG = 30.0
 MARGIN = 1.04
+PROJECTIONS = ("perspective", "orthographic")
+#: In orthographic projection the viewer is at infinity: shading and facing tests that
+#: need an eye point (``Camera.shading_eye``) get one this many view distances back, so
+#: every direction to it is the view axis to within 1e-6 radians.
+ORTHO_EYE_DISTANCE = 1e6
 
 
 @dataclass
 class Camera:
-    """A perspective camera. All matrices (4, 4) float64, row-major (column vectors)."""
+    """A perspective camera, or an orthographic one where ``ortho_half_height`` is set (the
+    half height of its view volume). All matrices (4, 4) float64, row-major (column vectors)."""
 
     eye: np.ndarray
     target: np.ndarray
@@ -28,6 +36,11 @@ class Camera:
     aspect: float
     near: float
     far: float
+    ortho_half_height: float | None = None
+
+    @property
+    def is_orthographic(self) -> bool:
+        return self.ortho_half_height is not None
 
     @property
     def view(self) -> np.ndarray:
@@ -35,7 +48,17 @@ class Camera:
 
     @property
     def projection(self) -> np.ndarray:
+        if self.is_orthographic:
+            return orthographic(self.ortho_half_height, self.aspect, self.near, self.far)
         return perspective(self.fov_y_deg, self.aspect, self.near, self.far)
+
+    @property
+    def shading_eye(self) -> np.ndarray:
+        """The eye point for view directions in shading: the eye, or in orthographic
+        projection a point ORTHO_EYE_DISTANCE view distances back along the view axis."""
+        if not self.is_orthographic:
+            return self.eye
+        return self.target + ORTHO_EYE_DISTANCE * (self.eye - self.target)
 
     @property
     def view_projection(self) -> np.ndarray:
@@ -54,6 +77,7 @@ class Camera:
             aspect=self.aspect,
             near=self.near / scale,
             far=self.far / scale,
+            ortho_half_height=None if self.ortho_half_height is None else self.ortho_half_height / scale,
         )
 
     def basis(self) -> np.ndarray:
@@ -105,11 +129,32 @@ def from_basis(target, basis: np.ndarray, distance: float, radius: float, aspect
 
 
 def orbit(centre, radius: float, azimuth_deg: float, elevation_deg: float, aspect: float, zoom: float = 1.0,
-          fov_y_deg: float = FOV_Y_DEG, up: str = "y") -> Camera:  # fmt: skip
+          fov_y_deg: float = FOV_Y_DEG, up: str = "y", projection: str = "perspective",
+          roll_deg: float = 0.0) -> Camera:  # fmt: skip
     """The camera looking at ``centre`` from direction (AZ, EL) framing a sphere of ``radius``,
-    with ``up`` (``"x"``, ``"y"``, ``"z"``) the mesh's up axis."""
+    with ``up`` (``"x"``, ``"y"``, ``"z"``) the mesh's up axis; ``projection`` "perspective"
+    or "orthographic" (the same eye, the same sphere framed); ``roll_deg`` turns the camera
+    about its viewing axis (the image turns the other way)."""
     distance = framing_distance(radius, aspect, fov_y_deg) / zoom
-    return from_basis(centre, orbit_basis(azimuth_deg, elevation_deg, up), distance, radius, aspect, fov_y_deg)
+    basis = orbit_basis(azimuth_deg, elevation_deg, up)
+    if roll_deg:
+        r = np.radians(roll_deg)
+        basis = np.stack([np.cos(r) * basis[0] - np.sin(r) * basis[1], np.sin(r) * basis[0] + np.cos(r) * basis[1],
+                          basis[2]])  # fmt: skip
+    camera = from_basis(centre, basis, distance, radius, aspect, fov_y_deg)
+    if projection == "orthographic":
+        camera.ortho_half_height = ortho_half_height(radius, aspect) / zoom
+    elif projection != "perspective":
+        from app.errors import PhongError
+
+        raise PhongError(f"--projection {projection!r}: expected one of {', '.join(PROJECTIONS)}")
+    return camera
+
+
+def ortho_half_height(radius: float, aspect: float) -> float:
+    """The half height of an orthographic view volume whose narrower side holds a sphere
+    of ``radius`` with MARGIN, as ``framing_distance`` frames it in perspective."""
+    return (float(radius) if radius > 0 else 1.0) * MARGIN / min(aspect, 1.0)
 
 
 def bounding_sphere(points: np.ndarray) -> tuple[np.ndarray, float]:
@@ -143,6 +188,16 @@ def perspective(fov_y_deg: float, aspect: float, near: float, far: float) -> np.
     m[2, 2] = (far + near) / (near - far)
     m[2, 3] = 2 * far * near / (near - far)
     m[3, 2] = -1.0
+    return m
+
+
+def orthographic(half_height: float, aspect: float, near: float, far: float) -> np.ndarray:
+    """glOrtho(-half_height * aspect, half_height * aspect, -half_height, half_height, near, far)."""
+    m = np.eye(4)
+    m[0, 0] = 1.0 / (half_height * aspect)
+    m[1, 1] = 1.0 / half_height
+    m[2, 2] = -2.0 / (far - near)
+    m[2, 3] = -(far + near) / (far - near)
     return m
 
 

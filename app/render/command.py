@@ -9,7 +9,9 @@ import numpy as np
 from app.cliargs import add_sharp_corners, count, degrees, positive
 from app.errors import PhongError
 from app.render import AOVS, MODES
-from app.render.camera import UP_AXES
+from app.render.camera import PROJECTIONS, UP_AXES
+
+RENDERERS = ("gpu", "scanline")
 
 
 def add_parser(sub) -> None:
@@ -24,6 +26,20 @@ def add_parser(sub) -> None:
     p.add_argument("--mode", default="quadratic", help=f"shading: {', '.join(MODES)} (default quadratic)")
     p.add_argument("--size", default="800x600", metavar="WxH", help="image size in pixels (default 800x600)")
     add_view_arguments(p)
+    p.add_argument(
+        "--projection",
+        choices=PROJECTIONS,
+        default="perspective",
+        help="perspective (default) or orthographic (parallel rays framing the same bounding sphere)",
+    )
+    p.add_argument(
+        "--renderer",
+        choices=RENDERERS,
+        default="gpu",
+        help="gpu (default: moderngl, the barycentric and Coons fields per fragment) or scanline (the paper's "
+        "algorithm on the CPU: scan conversion with forward differences along edges and spans; --samples 1, 4, 9 "
+        "or 16 by supersampling)",
+    )
     p.add_argument("--zoom", type=positive, default=1.0, help="magnification of the automatic framing (default 1)")
     add_normals_arguments(p)
     p.add_argument(
@@ -180,20 +196,34 @@ def run(args) -> int:
         raise PhongError(f"{out}: the {args.aov} AOV is float data, expected an .exr file")
     check_outputs([args.mesh], [("output image", out)])
     rig = rig_from_args(args)
-    renderer = Renderer(occluded=args.occluded)
+    scanline = getattr(args, "renderer", "gpu") == "scanline"
+    if scanline:
+        from app.scanline.renderer import ScanlineRenderer, check_options
+
+        check_options(args.mode, args.occluded)
+        renderer = ScanlineRenderer()
+    else:
+        renderer = Renderer(occluded=args.occluded)
     renderer.check_target(size, args.samples, (args.aov,))
     mesh = load_mesh_reporting(args.mesh)
     normals, signs = mesh_normals(mesh, args.normals, args.weights, args.crease, args.sharp_corners)
-    geometry = shading_geometry(mesh, normals, signs)
+    if scanline:
+        from app.scanline.polygons import polygon_geometry
+
+        geometry = polygon_geometry(mesh, normals, signs)
+    else:
+        geometry = shading_geometry(mesh, normals, signs)
     if args.aov == "position" and np.abs(mesh.vertices).max() > np.finfo(np.float32).max:
         raise PhongError(
             f"{args.mesh}: coordinates up to {np.abs(mesh.vertices).max():.3g} do not fit the position AOV's "
             "32-bit floats (at most 3.4e38); scale the mesh first"
         )
-    camera = orbit(geometry.centre, geometry.radius, az, el, size[0] / size[1], zoom=args.zoom, up=args.up)
-    scene = renderer.scene(geometry)
+    camera = orbit(geometry.centre, geometry.radius, az, el, size[0] / size[1], zoom=args.zoom, up=args.up,
+                   projection=getattr(args, "projection", "perspective"))  # fmt: skip
+    scene = geometry if scanline else renderer.scene(geometry)
     frame = renderer.render(scene, camera, args.mode, size, rig, samples=args.samples, aovs=(args.aov,))
     image = getattr(frame, args.aov)
     write_image(out, image)
-    print(f"{out}: {args.aov}, {args.mode}, {size[0]}x{size[1]}, {mesh.n_faces} faces")
+    which = " (scanline)" if scanline else ""
+    print(f"{out}: {args.aov}, {args.mode}{which}, {size[0]}x{size[1]}, {mesh.n_faces} faces")
     return 0

@@ -147,7 +147,7 @@ class Renderer:
             "u_mvp": gl_bytes(camera.view_projection),
             "u_model": gl_bytes(np.eye(4)),
             "u_normal_matrix": gl_bytes(np.eye(3)),
-            "u_eye": tuple(camera.eye),
+            "u_eye": tuple(camera.shading_eye),  # the eye; far back along the axis in orthographic
             "u_light_dir": [tuple(v) for v in lights],
             "u_light_color": [tuple(c) for c in rig.colors],
             "u_ambient": tuple(rig.ambient),
