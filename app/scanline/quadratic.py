@@ -14,6 +14,7 @@ D2 = 0, which needs one addition: ``n += D1``.
 
 from __future__ import annotations
 
+import numpy as np
 from numba import njit
 
 from app.scanline.vectors import add, dot, scale, sub
@@ -54,8 +55,6 @@ def linear_start(n0, n1, s0, h):
 def step_samples(n0, n1, delta, s0, h, count, quadratic):
     """(count, 3) the samples n(s0 + i h) by forward differences, as the kernel steps them
     (for the tests, which compare them with direct evaluation)."""
-    import numpy as np
-
     out = np.empty((count, 3))
     if quadratic:
         a, b = coefficients(n0, n1, delta)
