@@ -184,7 +184,7 @@ def test_the_zigzag_bends_as_the_papers_n_of_s_at_pixel_centres():
     facet's frame n(s).x = n.x (1 - 6 s + 6 s^2) (section 4.2) and the component across
     Delta stays: n(s) = n + (n . D)(-6 s + 6 s^2) D with D = Delta / |Delta|."""
     size = (400, 200)
-    frame, camera, mesh = zigzag_top_view("quadratic", size)
+    frame, camera, _ = zigzag_top_view("quadratic", size)
     covered = frame.coverage == 1
     assert covered.mean() > 0.1
     rows, cols = np.nonzero(covered)
