@@ -6,7 +6,9 @@ the table (:mod:`app.normal_error`). Writes, into the output folder:
 * ``plate_a.png``, ``plate_b.png``: labelled 2x2 grids (flat, linear, quadratic, dense
   reference shaded linearly), and each panel alone, ``plate_a_flat.png`` etc., RGBA;
 * ``fig4.png``; ``normal_error.csv`` and ``normal_error.md``;
-* ``plates.json``: the RMSE of the linear and quadratic panels against the dense one.
+* ``plates.json``: the RMSE of the linear and quadratic panels against the dense one;
+* ``scanline.png`` and ``plates.json``'s ``scanline``: the paper's scan converter against
+  the GPU adaptation, and its dependence on the camera's roll (app/scanline/plate.py).
 """
 
 from __future__ import annotations
@@ -129,7 +131,7 @@ def run(args) -> int:
     out = Path(args.output)
     make_output_folder(out, "plates folder")
     surfaces = all_surfaces()
-    bar = tqdm(total=3 + 4 * len(surfaces) + 1 + 3 * 2 * 3, unit="step", file=sys.stderr, disable=None, desc="plates")
+    bar = tqdm(total=4 + 4 * len(surfaces) + 1 + 3 * 2 * 3, unit="step", file=sys.stderr, disable=None, desc="plates")
     renderer = Renderer()
     summary = {}
     for name, build in (("plate_a", plate_a), ("plate_b", plate_b)):
@@ -142,6 +144,10 @@ def run(args) -> int:
     bar.update(1)
     plates_table(renderer, out, progress=bar)
     figure4(out / "fig4.png")
+    bar.update(1)
+    from app.scanline.plate import scanline_plate
+
+    summary["scanline"] = scanline_plate(renderer, out, size, VIEW, SAMPLES)
     bar.update(1)
     rows = error_table(surfaces, progress=bar)
     factors = {s.name: finer_factor(s) for s in surfaces}

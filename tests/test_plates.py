@@ -83,3 +83,17 @@ def test_committed_models_are_what_the_code_makes(tmp_path):
     write_models(tmp_path)
     for name in MODEL_FILES:
         assert (tmp_path / name).read_bytes() == (ROOT / "meshes" / name).read_bytes(), name
+
+
+def test_plates_writes_the_scanline_figure_and_its_roll_figures(plates_run):
+    """scanline.png, and plates.json's scanline key: the paper's spans change under a quarter
+    roll of the camera on every model, the GPU's fields do not."""
+    out, _ = plates_run
+    assert (out / "scanline.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    models = json.loads((out / "plates.json").read_text())["scanline"]["models"]
+    assert {"plate_a", "plate_b", "suzanne"} <= set(models)
+    for name, m in models.items():
+        q = m["quadratic"]
+        assert q["roll_gpu"]["mean_deg"] < 0.01, name
+        assert q["roll_scanline"]["mean_deg"] > 1.0, name
+        assert q["roll_scanline"]["pixels"] > 1000, name

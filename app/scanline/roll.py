@@ -65,6 +65,7 @@ class Roll:
         self.polygons = polygon_geometry(mesh, corner_normal, face_sign)
         self.scene = gpu.scene(shading_geometry(mesh, corner_normal, face_sign)) if gpu is not None else None
         self.view, self.size, self.projection = view, (size, size), projection
+        self._frames = {}
 
     def camera(self, roll: bool):
         from app.render.camera import orbit
@@ -72,12 +73,19 @@ class Roll:
         g = self.polygons
         return orbit(g.centre, g.radius, *self.view, 1.0, projection=self.projection, roll_deg=ROLL_DEG if roll else 0)
 
-    def frame(self, renderer: str, mode: str, roll: bool = False, aovs=("normal",)):
+    def frame(self, renderer: str, mode: str, roll: bool = False, aovs=("normal",), samples: int = 1):
+        """A Frame (cached), rolled ones turned back."""
+        key = (renderer, mode, roll, tuple(aovs), samples)
+        if key not in self._frames:
+            self._frames[key] = self._render(renderer, mode, roll, aovs, samples)
+        return self._frames[key]
+
+    def _render(self, renderer, mode, roll, aovs, samples):
         camera = self.camera(roll)
         if renderer == "gpu":
-            f = self.gpu.render(self.scene, camera, mode, self.size, samples=1, aovs=aovs)
+            f = self.gpu.render(self.scene, camera, mode, self.size, samples=samples, aovs=aovs)
         else:
-            f = self.scanline.render(self.polygons, camera, mode, self.size, samples=1, aovs=aovs)
+            f = self.scanline.render(self.polygons, camera, mode, self.size, samples=samples, aovs=aovs)
         if roll:
             f.coverage = turned_back(f.coverage)
             for name in ("beauty", "normal", "position"):
