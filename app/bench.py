@@ -3,6 +3,7 @@
 ``phong-revisited bench normals``: the three passes and the whole command (read OBJ,
 compute, write OBJ, in a fresh process) against trimesh's load + fix_winding +
 vertex_normals + export, on icospheres with 30% of the faces flipped.
+``bench render`` (app/render/bench.py), ``bench scanline`` (app/scanline/bench.py).
 """
 
 from __future__ import annotations
@@ -44,6 +45,9 @@ def add_parser(sub) -> None:
     from app.render import bench as render_bench
 
     render_bench.add_parser(bsub)
+    from app.scanline import bench as scanline_bench
+
+    scanline_bench.add_parser(bsub)
 
 
 def flipped_sphere(subdivisions: int, flip: float, seed: int = 0):

@@ -268,3 +268,23 @@ def test_render_command_writes_the_scanline_image(tmp_path):
     n = np.linalg.norm(image, axis=2)
     assert 0.2 < (n > 0.5).mean() < 0.9
     np.testing.assert_allclose(n[n > 0.5], 1, atol=1e-5)
+
+
+def test_bench_scanline_reports_both_modes_and_the_operation_counts():
+    import json
+
+    p = run("bench", "scanline", "--size", "64x48", "--rounds", "2", "--subdivisions", "1", "--json")
+    assert p.returncode == 0, p.stderr
+    r = json.loads(p.stdout)
+    assert r["ratio_quadratic_to_linear"] > 0 and r["coverage"] > 0.2
+    for aov in ("beauty", "normal"):
+        assert r[aov]["linear_ms"] > 0 and r[aov]["quadratic_ms"] > 0
+    ops = r["operations_per_pixel"]
+    assert ops["paper"]["rest"] == 34  # the paper's own sum: "the equivalent of 34 additions"
+    for key in ("kernel_beauty", "kernel_normal_only"):
+        lin, quad = ops[key]["linear"], ops[key]["quadratic"]
+        assert quad["add"] - lin["add"] == 3  # "three additional floating point additions per pixel"
+        assert {k: v for k, v in quad.items() if k not in ("add", "equivalent")} == {
+            k: v for k, v in lin.items() if k not in ("add", "equivalent")
+        }
+    one_line_error(run("bench", "scanline", "--rounds", "0"), "--rounds: '0': expected a whole number >= 1")

@@ -79,6 +79,14 @@ class ScanlineRenderer:
         """The raw buffers at ``size`` (one sample per pixel): {"colour", "normal", "depth",
         "ids"}, and the object-space camera."""
         from app.scanline.raster import scan_convert
+
+        args, buffers, cam = self.kernel_arguments(geometry, camera, mode, size, rig, shade)
+        scan_convert(*args)
+        return buffers, cam
+
+    def kernel_arguments(self, geometry: PolygonGeometry, camera, mode: str, size, rig, shade: bool = True):
+        """(the arguments of :func:`app.scanline.raster.scan_convert`, the buffers among them
+        (cleared), the object-space camera): the projection, done once per frame."""
         from app.scanline.shading import rig_array
 
         w, h = size
@@ -90,11 +98,11 @@ class ScanlineRenderer:
             "depth": np.ones((h, w)),
             "ids": np.full((h, w), -1, dtype=np.int32),
         }
-        scan_convert(geometry.offsets, screen, geometry.positions, geometry.normals, geometry.face_normal, side,
-                     MODES.index(mode), np.asarray(cam.shading_eye, dtype=np.float64), eye_rays(cam, size),
-                     rig_array(rig, camera), shade, buffers["colour"], buffers["normal"], buffers["depth"],
-                     buffers["ids"])  # fmt: skip
-        return buffers, cam
+        args = (geometry.offsets, screen, geometry.positions, geometry.normals, geometry.face_normal, side,
+                MODES.index(mode), np.asarray(cam.shading_eye, dtype=np.float64), eye_rays(cam, size),
+                rig_array(rig, camera), shade, buffers["colour"], buffers["normal"], buffers["depth"],
+                buffers["ids"])  # fmt: skip
+        return args, buffers, cam
 
 
 def eye_rays(camera, size) -> np.ndarray:
