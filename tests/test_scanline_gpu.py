@@ -113,3 +113,23 @@ def test_the_scanline_linear_field_rolls_with_the_image_on_triangles_but_not_on_
     quads (Plate A) the spans' direction matters even for linear interpolation."""
     assert rolls["spot"].roll_difference("scanline", "linear")["max_deg"] < 0.01
     assert rolls["plate_a"].roll_difference("scanline", "linear")["mean_deg"] > 0.1
+
+
+def test_the_gpu_renderer_takes_the_orthographic_projection_from_the_command_line(tmp_path, renderer):
+    """Both renderers frame the same sphere in orthographic projection: the same pixels."""
+    from cli_helpers import run
+
+    from app.render.images import read_image
+
+    images = {}
+    for which in ("gpu", "scanline"):
+        out = tmp_path / f"{which}.png"
+        p = run("render", REAL_MESHES / "spot.obj", "-o", out, "--renderer", which, "--projection", "orthographic",
+                "--size", "120x90", "--samples", "1", "--mode", "linear")  # fmt: skip
+        assert p.returncode == 0, p.stderr
+        images[which] = read_image(out)[..., 3] > 0
+    a, b = images["gpu"], images["scanline"]
+    assert (a & b).sum() / (a | b).sum() > 0.97
+    camera = orbit(np.zeros(3), 1.0, 30, 20, 4 / 3, projection="orthographic")
+    np.testing.assert_allclose(camera.projection[1, 1] * camera.ortho_half_height, 1.0)
+    assert camera.projection[3, 3] == 1.0 and camera.projection[3, 2] == 0.0  # parallel rays
