@@ -59,7 +59,8 @@ def test_imports_the_installed_package(installed):
     assert package.parent.parent == site, f"app imported from {package}, not from the wheel in {site}"
     assert shaders.parent.parent == site and (shaders / "phong.frag").is_file()
     assert mesh.parent.parent.parent == site and mesh.is_file()
-    assert not (site / "app" / "meshes" / "real").exists(), "the real meshes are test data, not shipped"
+    shipped_real = sorted(p.name for p in (site / "app" / "meshes" / "real").iterdir())
+    assert shipped_real == ["SOURCES.md", "suzanne.obj"], "of the real meshes only Suzanne (plates' roll figures)"
     assert (site / "app" / "meshes" / "dense" / "stanford-bunny.obj").is_file(), "plates needs the dense scans"
 
 

@@ -1,7 +1,7 @@
 """``plates`` writes ``scanline.png``: Plate A's model by the GPU adaptation and by the paper's
 scan converter, their normals' angle, and the scan converter's change under a quarter roll
-of the camera; and the roll figures of the plates' models (and of Suzanne, from the clone's
-meshes/real/, where it is present) for ``plates.json``."""
+of the camera; and the roll figures of the plates' models and of a real mesh (Suzanne, shipped
+with the package) for ``plates.json``."""
 
 from __future__ import annotations
 
@@ -9,8 +9,10 @@ from pathlib import Path
 
 import numpy as np
 
-#: A real mesh for the roll figures; test data, not shipped, so used where the clone has it.
-REAL_MESH = Path(__file__).resolve().parents[2] / "meshes" / "real" / "suzanne.obj"
+from app.resources import mesh as shipped_mesh
+
+#: A real mesh for the roll figures (package data, like the plates' models).
+REAL_MESH = shipped_mesh("real/suzanne.obj")
 VMAX_DEG = 30.0  # the colour maps' top (angles beyond are drawn as 30)
 ROLL_SIZE = 256
 
@@ -35,13 +37,12 @@ def scanline_plate(gpu, out: Path, size: tuple[int, int], view=(30.0, 25.0), sam
     for name, build in (("plate_a", plate_a), ("plate_b", plate_b)):
         c, _ = build()
         models[name] = measure(gpu, c.mesh, c.normals[c.mesh.corner_vertices], None, view, ROLL_SIZE)
-    if REAL_MESH.exists():
-        from app.meshio import load_mesh
-        from app.normals import compute_normals
+    from app.meshio import load_mesh
+    from app.normals import compute_normals
 
-        mesh = load_mesh(REAL_MESH)
-        n = compute_normals(mesh)
-        models["suzanne"] = measure(gpu, mesh, n.corner_normal, n.face_sign, view, ROLL_SIZE)
+    mesh = load_mesh(REAL_MESH)
+    n = compute_normals(mesh)
+    models["suzanne"] = measure(gpu, mesh, n.corner_normal, n.face_sign, view, ROLL_SIZE)
     return {
         "what": "angle in degrees between normal AOVs over the pixels both cover: roll_* a quarter roll of the "
         "camera turned back against the unrolled view (per renderer); gpu_vs_scanline the two renderers' fields",
