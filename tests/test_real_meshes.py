@@ -41,6 +41,8 @@ def test_fast_engine_equals_literal_one(path):
         ("shared.STL", 24, 2, 0, False),  # two boxes sharing an edge: one class each
         ("halftunnel.off", 784, 1, 0, False),
         ("suzanne.obj", 500, 3, 0, True),  # head and two eyes; folds at the eyes and ears
+        ("spot_control_mesh.obj", 180, 1, 0, True),  # 160 quads, 16 pentagons, 4 triangles; coarse: folds
+        ("spot_quadrangulated.obj", 2928, 1, 0, False),  # closed, all quads
     ],
 )
 def test_known_topology(name, faces, classes, flipped, folds):
@@ -60,3 +62,8 @@ def test_cube4_shuffled_faces_outward():
         c = mesh.vertices[mesh.corner_vertices[mesh.face_offsets[f] : mesh.face_offsets[f + 1]]].mean(0)
         assert (c - centre) @ r.face_normal[f] > 0
     assert mesh.is_triangles() is False  # quads stay quads
+
+
+def test_spot_control_mesh_keeps_its_pentagons():
+    mesh = load_mesh(REAL_MESHES / "spot_control_mesh.obj")
+    assert np.bincount(mesh.face_sizes).tolist() == [0, 0, 0, 4, 160, 16]
