@@ -32,6 +32,13 @@ class PolygonMesh:
     face_smoothing : (F,) int32, OBJ smoothing group: -1 unspecified, 0 off (flat), >0 group
     materials, groups : names
     corner_normals : (C, 3) float64 or None, normals read from the file (``vn``, PLY ``nx``)
+    corner_uv : (C, 2) float64 or None, texture coordinates read from the file (OBJ ``vt``,
+        PLY ``s t`` / ``u v`` / ``texture_u texture_v`` or a face ``texcoord`` list, glTF
+        ``TEXCOORD_0``), finite, one per corner like ``corner_normals``. OBJ's convention
+        whatever the format: (0, 0) is the bottom left of the image, v grows upwards
+        (glTF's v, which grows downwards, is turned into it on reading and back on writing)
+    texture_image : (H, W, 4) uint8 or None, the base-colour texture the file embeds (glTF's
+        ``baseColorTexture``), RGBA as stored (sRGB-encoded), row 0 the top of the image
     source : str, where the mesh came from (for messages)
     mtllib : str or None, the OBJ material library named by the file
     warnings : things the reader noticed and accepted (a missing .mtl file, say)
@@ -46,6 +53,8 @@ class PolygonMesh:
     materials: list[str] = field(default_factory=list)
     groups: list[str] = field(default_factory=list)
     corner_normals: np.ndarray | None = None
+    corner_uv: np.ndarray | None = None
+    texture_image: np.ndarray | None = None
     source: str = "<memory>"
     mtllib: str | None = None
     warnings: list[str] = field(default_factory=list)
@@ -68,6 +77,12 @@ class PolygonMesh:
         if self.corner_normals is not None:
             self.corner_normals = np.ascontiguousarray(self.corner_normals, dtype=np.float64)
             assert self.corner_normals.shape == (len(self.corner_vertices), 3)
+        if self.corner_uv is not None:
+            self.corner_uv = np.ascontiguousarray(self.corner_uv, dtype=np.float64)
+            assert self.corner_uv.shape == (len(self.corner_vertices), 2)
+        if self.texture_image is not None:
+            self.texture_image = np.ascontiguousarray(self.texture_image, dtype=np.uint8)
+            assert self.texture_image.ndim == 3 and self.texture_image.shape[2] == 4
 
     @classmethod
     def from_faces(cls, vertices, faces, **kwargs) -> PolygonMesh:

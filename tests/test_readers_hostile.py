@@ -50,10 +50,11 @@ def assert_same_mesh(a, b):
     for attr in ("face_material", "face_group", "face_smoothing"):
         np.testing.assert_array_equal(getattr(a, attr), getattr(b, attr))
     assert a.materials == b.materials and a.groups == b.groups
-    if b.corner_normals is None:
-        assert a.corner_normals is None
-    else:
-        np.testing.assert_array_equal(a.corner_normals, b.corner_normals)
+    for attr in ("corner_normals", "corner_uv"):
+        if getattr(b, attr) is None:
+            assert getattr(a, attr) is None
+        else:
+            np.testing.assert_array_equal(getattr(a, attr), getattr(b, attr))
 
 
 TRI = "v 0 0 0\nv 1 0 0\nv 0 1 0\n"
@@ -124,7 +125,11 @@ def test_obj_big_smoothing_groups_never_alias(tmp_path):
 )
 def test_obj_odd_corners(tmp_path, face, expected):
     p = write(tmp_path, "o.obj", TRI + "vt 0 0\n" + face + "\n")
-    if expected is None:
+    if expected is None and "/1" in face:  # a vt at one corner only: read without texture coordinates
+        with pytest.warns(UserWarning, match=r"o\.obj:5: 2 of this face's 3 corners name no texture coordinate"):
+            mesh = load_mesh(p)
+        assert mesh.faces_list() == [[0, 1, 2]] and mesh.corner_uv is None
+    elif expected is None:
         assert load_mesh(p).faces_list() == [[0, 1, 2]]
     else:
         refused(p, "o.obj:5:", expected)
@@ -359,7 +364,9 @@ def test_ply_comment_with_end_header_and_extra_elements(tmp_path, fmt):
         for f in faces:
             body += struct.pack(e + "B", 7) + binary_faces([f], e, "i4", "u4") + struct.pack(e + "B", 0)
         body += struct.pack(e + "ii", 0, 1)
-    mesh = load_mesh(write(tmp_path, "c.ply", head + body))
+    with pytest.warns(UserWarning, match=r"face 0 has 4 corners and a texcoord list of [02] numbers, not 8"):
+        mesh = load_mesh(write(tmp_path, "c.ply", head + body))
+    assert mesh.corner_uv is None
     np.testing.assert_array_equal(mesh.vertices, VERTS)
     assert mesh.faces_list() == faces
     np.testing.assert_array_equal(mesh.corner_normals, np.tile([0, 0, 1.0], (7, 1)))

@@ -1,4 +1,5 @@
-"""Loading and saving meshes by file extension: OBJ, OFF, PLY, STL in; OBJ, PLY, GLB out."""
+"""Loading and saving meshes by file extension: OBJ, OFF, PLY, STL, glTF (GLB) in; OBJ,
+PLY, GLB out."""
 
 from __future__ import annotations
 
@@ -8,25 +9,41 @@ import numpy as np
 
 from app.errors import MeshError, PhongError
 from app.mesh import PolygonMesh
+from app.meshio.gltf import fan_triangles, read_gltf, write_glb
 from app.meshio.obj import read_obj, write_obj
 from app.meshio.off import read_off
 from app.meshio.ply import read_ply, write_ply
 from app.meshio.stl import read_stl
+from app.meshio.texcoords import split_by_uv
 from app.weld import weld
 
-READERS = {".obj": read_obj, ".off": read_off, ".ply": read_ply, ".stl": read_stl}
+__all__ = ["READERS", "WRITERS", "fan_triangles", "load_mesh", "load_mesh_reporting", "save_mesh", "write_glb"]
+
+READERS = {
+    ".obj": read_obj,
+    ".off": read_off,
+    ".ply": read_ply,
+    ".stl": read_stl,
+    ".glb": read_gltf,
+    ".gltf": read_gltf,
+}
 WRITERS = (".obj", ".ply", ".glb")
+#: Formats that store a vertex per (position, normal, uv) and are welded by default
+#: (equal positions), so faces share edges: STL (three fresh vertices per triangle) and
+#: glTF (vertices split at every normal and texture seam).
+_WELDED = (".stl", ".glb", ".gltf")
 
 
 def load_mesh(path: str | Path, weld_tolerance: float | None = None) -> PolygonMesh:
-    """Read a mesh by its extension. STL is welded (equal positions) by default;
-    ``weld_tolerance`` welds any format within that distance (0: equal positions)."""
+    """Read a mesh by its extension. STL and glTF are welded (equal positions) by
+    default; ``weld_tolerance`` welds any format within that distance (0: equal
+    positions). Welding keeps every corner's normal and texture coordinate."""
     path = Path(path)
     reader = READERS.get(path.suffix.lower())
     if reader is None:
         raise MeshError(str(path), f"unknown extension {path.suffix!r}, expected one of {', '.join(READERS)}")
     mesh = reader(path)
-    if weld_tolerance is None and path.suffix.lower() == ".stl":
+    if weld_tolerance is None and path.suffix.lower() in _WELDED:
         weld_tolerance = 0.0
     if weld_tolerance is not None:
         mesh = weld(mesh, weld_tolerance)
@@ -52,6 +69,12 @@ def save_mesh(path: str | Path, mesh: PolygonMesh, result) -> None:
 
     Faces keep the input order and cycle, reversed where the face was flipped, so the
     written winding agrees with the normals.
+
+    With ``mesh.corner_uv``, the texture coordinates are written too. OBJ indexes them on
+    their own (``f v/vt/vn``); PLY (``s t``) and GLB (``TEXCOORD_0``) keep one per vertex,
+    so there an output vertex is one (engine output vertex, uv) pair
+    (:func:`app.meshio.texcoords.split_by_uv`): a fan is split again at a texture seam.
+    GLB also embeds ``mesh.texture_image`` as the base-colour texture.
     """
     from app.normals import oriented_faces
 
@@ -65,55 +88,17 @@ def save_mesh(path: str | Path, mesh: PolygonMesh, result) -> None:
     if ext == ".obj":
         write_obj(path, mesh, perm, result.corner_output, normals)
         return
-    positions = np.zeros((result.n_output, 3))
-    positions[result.corner_output] = mesh.vertices[mesh.corner_vertices]
-    corners = result.corner_output[perm]
+    output, n_output = split_by_uv(result.corner_output, mesh.corner_uv)
+    positions = np.zeros((n_output, 3))
+    positions[output] = mesh.vertices[mesh.corner_vertices]
+    normals = np.zeros((n_output, 3))
+    normals[output] = result.corner_normal
+    uv = None
+    if mesh.corner_uv is not None:
+        uv = np.zeros((n_output, 2))
+        uv[output] = mesh.corner_uv
+    corners = output[perm]
     if ext == ".ply":
-        write_ply(path, positions, normals, mesh.face_offsets, corners)
+        write_ply(path, positions, normals, mesh.face_offsets, corners, uv)
     else:
-        write_glb(path, positions, normals, mesh.face_offsets, corners)
-
-
-def write_glb(path, positions, normals, face_offsets, corners) -> None:
-    """Binary glTF through trimesh; glTF holds triangles only, so polygons are fanned.
-
-    glTF stores positions as float32: a coordinate that float32 cannot hold (beyond
-    3.4e38, or a non-zero one below 1.2e-38) is a PhongError naming the output, not an
-    inf or a 0 in the file (.obj keeps every float64, .ply switches to double).
-    """
-    import trimesh
-
-    from app.meshio.atomic import atomic_output
-    from app.meshio.ply import fits_float32
-
-    positions = np.asarray(positions, dtype=np.float64)
-    normals = np.asarray(normals, dtype=np.float64)
-    for what, values in (("vertex position", positions), ("normal", normals)):
-        bad = np.flatnonzero(~np.isfinite(values).all(axis=1))
-        if len(bad):
-            raise PhongError(f"{path}: cannot write {what} {int(bad[0])} = {values[bad[0]].tolist()}, not finite")
-    if not fits_float32(positions):
-        tiny = np.finfo(np.float32).tiny
-        with np.errstate(over="ignore"):
-            f = np.abs(positions.astype(np.float32))
-        bad = np.flatnonzero((~np.isfinite(f) | ((f < tiny) & (positions != 0))).any(axis=1))
-        raise PhongError(
-            f"{path}: vertex position {int(bad[0])} = {positions[bad[0]].tolist()} does not fit glTF's float32"
-            " (magnitudes 1.2e-38 .. 3.4e38 or 0); write .obj (float64) or .ply (double) instead"
-        )
-
-    tri = fan_triangles(face_offsets, corners)
-    mesh = trimesh.Trimesh(positions, tri, vertex_normals=normals, process=False)
-    data = mesh.export(file_type="glb")
-    with atomic_output(path, "wb") as fh:
-        fh.write(data)
-
-
-def fan_triangles(face_offsets: np.ndarray, corners: np.ndarray) -> np.ndarray:
-    """(T, 3) triangles fanning each polygon from its first corner (k - 2 per face)."""
-    sizes = np.diff(face_offsets)
-    n_tri = np.maximum(sizes - 2, 0)
-    face = np.repeat(np.arange(len(sizes)), n_tri)
-    local = np.arange(int(n_tri.sum())) - np.repeat(np.cumsum(n_tri) - n_tri, n_tri)
-    base = face_offsets[:-1][face]
-    return np.stack([corners[base], corners[base + local + 1], corners[base + local + 2]], axis=1)
+        write_glb(path, positions, normals, mesh.face_offsets, corners, uv, mesh.texture_image)

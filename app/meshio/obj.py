@@ -1,4 +1,4 @@
-"""Wavefront OBJ: read polygons as polygons, write ``v``, ``vn`` and ``f v//vn``.
+"""Wavefront OBJ: read polygons as polygons, write ``v``, ``vt``, ``vn`` and ``f v/vt/vn``.
 
 trimesh's OBJ loader triangulates polygons and merges or renumbers vertices, which loses
 what the paper needs (faces are cyclic vertex lists, a quad is one face), so OBJ is read
@@ -18,6 +18,7 @@ from app.errors import MeshError, PhongError
 from app.mesh import SMOOTH_OFF, SMOOTH_UNSPECIFIED, PolygonMesh
 from app.meshio import textfmt
 from app.meshio.atomic import atomic_output
+from app.meshio.texcoords import unique_rows
 from app.meshio.text import (
     HASH,
     SPACE,
@@ -32,7 +33,7 @@ from app.meshio.text import (
 
 #: Statements that are valid OBJ and carry nothing a polygon mesh needs.
 _IGNORED = {
-    "vt", "vp", "l", "p", "mg", "lod", "bevel", "c_interp", "d_interp", "shadow_obj",
+    "vp", "l", "p", "mg", "lod", "bevel", "c_interp", "d_interp", "shadow_obj",
     "trace_obj", "ctech", "stech", "maplib", "usemap", "cstype", "deg", "bmat", "step",
     "curv", "curv2", "surf", "parm", "trim", "hole", "scrv", "sp", "end", "con", "call",
     "csh", "vc",
@@ -40,9 +41,17 @@ _IGNORED = {
 
 
 def read_obj(path: str | Path) -> PolygonMesh:
-    r"""Read an OBJ file: vertices, polygon faces, ``vn`` references, materials, groups and
-    smoothing groups. Negative (relative) indices and ``v/vt/vn``, ``v//vn``, ``v/vt``,
-    ``v//`` corners are understood; a missing ``.mtl`` is a warning, not an error.
+    r"""Read an OBJ file: vertices, polygon faces, ``vn`` and ``vt`` references, materials,
+    groups and smoothing groups. Negative (relative) indices and ``v/vt/vn``, ``v//vn``,
+    ``v/vt``, ``v//`` corners are understood; a missing ``.mtl`` is a warning, not an error.
+
+    Texture coordinates: ``vt u [v [w]]`` keeps (u, v) (v is 0 when left out, as the
+    format says; w is dropped). ``corner_uv`` is kept when every corner names a ``vt``;
+    when some corners do and others do not (within a face or across faces), the mesh gets
+    none and a warning says so, naming the first face with a corner without: the normals
+    engine does not need them, and a made-up coordinate would be written out as if the
+    file had it. A ``vt`` index out of range and a non-finite ``vt`` are errors naming the
+    line, as for ``v`` and ``vn``.
 
     Also accepted: a UTF-8 byte order mark, CRLF or CR line ends, ``\`` line
     continuations, trailing ``# comments`` (a ``#`` at the start of a token), ``v`` lines
@@ -181,9 +190,9 @@ def _logical_lines(text: str):
 def _scan_lines(name: str, raw: bytes) -> dict:
     """The line-by-line reader: every statement, with line numbers for every message."""
     st = _Statements(name)
-    v_lines, v_no, n_lines, n_no = [], [], [], []
+    v_lines, v_no, n_lines, n_no, t_lines, t_no = [], [], [], [], [], []
     face_tokens: list[str] = []
-    face_size, face_line, face_nv, face_nn = [], [], [], []
+    face_size, face_line, face_nv, face_nn, face_nt = [], [], [], [], []
     for i, line in _logical_lines(raw.decode("utf-8", errors="replace")):
         toks = _tokens(line)
         if not toks:
@@ -195,28 +204,41 @@ def _scan_lines(name: str, raw: bytes) -> dict:
         elif key == "vn":
             n_lines.append(toks)
             n_no.append(i)
+        elif key == "vt":
+            t_lines.append(toks)
+            t_no.append(i)
         elif key in ("f", "fo"):
             face_tokens.extend(toks[1:])
             face_size.append(len(toks) - 1)
             face_line.append(i)
             face_nv.append(len(v_lines))
             face_nn.append(len(n_lines))
+            face_nt.append(len(t_lines))
         else:
             st.handle(i, toks)
     sizes = np.asarray(face_size, dtype=np.int64)
     corner_line = np.repeat(np.asarray(face_line, dtype=np.int64), sizes)
-    v_tok, n_tok = _split_corners(face_tokens)
+    v_tok, t_tok, n_tok = _split_corners(face_tokens)
+    has_t = np.array([bool(t) for t in t_tok], dtype=bool)
+    t_index = np.zeros(len(t_tok), np.int64)
+    if has_t.any():
+        t_index[has_t] = _to_int(name, [t for t in t_tok if t], corner_line[has_t], "texture coordinate")
     return {
         "vertices": _parse_floats(name, v_lines, v_no, "vertex"),
         "normals": _parse_floats(name, n_lines, n_no, "normal"),
+        "texcoords": _parse_texcoords(name, t_lines, t_no),
         "statements": st,
         "sizes": sizes,
         "face_line": np.asarray(face_line, dtype=np.int64),
         "v_line": np.asarray(v_no, dtype=np.int64),
         "n_line": np.asarray(n_no, dtype=np.int64),
+        "t_line": np.asarray(t_no, dtype=np.int64),
         "face_nv": np.asarray(face_nv, dtype=np.int64),
         "face_nn": np.asarray(face_nn, dtype=np.int64),
+        "face_nt": np.asarray(face_nt, dtype=np.int64),
         "v_index": _to_int(name, v_tok, corner_line, "vertex"),
+        "t_index": t_index,
+        "has_t": has_t,
         "n_index": None if n_tok is None else _to_int(name, n_tok, corner_line, "normal"),
     }
 
@@ -250,38 +272,44 @@ def _scan_vectorized(name: str, raw: bytes) -> dict | None:
     is_vn = (c0 == ord("v")) & (c1 == ord("n")) & blank2
     is_vt = (c0 == ord("v")) & (c1 == ord("t")) & blank2
     is_f = (c0 == ord("f")) & blank1
-    skip = (length == 0) | (c0 == HASH) | is_vt
+    skip = (length == 0) | (c0 == HASH)
     if ((c0 == SPACE) | (c0 == TAB)).any():
         return None  # indented or blank-but-spaces lines: let the line reader sort them out
-    other = np.flatnonzero(~(is_v | is_vn | is_f | skip))
+    other = np.flatnonzero(~(is_v | is_vn | is_vt | is_f | skip))
     st = _Statements(name)
     for i in other.tolist():
         toks = _tokens(raw[starts[i] : ends[i]].decode("utf-8", errors="replace"))
-        if toks and toks[0] in ("f", "fo", "v", "vn"):
+        if toks and toks[0] in ("f", "fo", "v", "vn", "vt"):
             return None  # 'fo', or v/f glued to something odd
         if toks:
             st.handle(i + 1, toks)
 
     vertices = _coordinates(buf, starts[is_v] + 1, ends[is_v])
     normals = _coordinates(buf, starts[is_vn] + 2, ends[is_vn])
-    if vertices is None or normals is None:
+    texcoords = _uv_coordinates(buf, starts[is_vt] + 2, ends[is_vt])
+    if vertices is None or normals is None or texcoords is None:
         return None
     f_lines = np.flatnonzero(is_f)
     corners = obj_corners(buf, starts[f_lines] + 1, ends[f_lines])
     if corners is None:
         return None
-    sizes, v_index, n_index = corners
+    sizes, v_index, t_index, has_t, n_index = corners
     return {
         "vertices": vertices,
         "normals": normals,
+        "texcoords": texcoords,
         "statements": st,
         "sizes": sizes,
         "face_line": f_lines + 1,
         "v_line": np.flatnonzero(is_v) + 1,
         "n_line": np.flatnonzero(is_vn) + 1,
+        "t_line": np.flatnonzero(is_vt) + 1,
         "face_nv": np.cumsum(is_v)[f_lines],
         "face_nn": np.cumsum(is_vn)[f_lines],
+        "face_nt": np.cumsum(is_vt)[f_lines],
         "v_index": v_index,
+        "t_index": t_index,
+        "has_t": has_t,
         "n_index": n_index,
     }
 
@@ -303,6 +331,28 @@ def _coordinates(buf, starts, ends) -> np.ndarray | None:
     return values[first[:, None] + np.arange(3)]
 
 
+def _uv_coordinates(buf, starts, ends) -> np.ndarray | None:
+    """(N, 2): (u, v) of N ``vt`` line bodies of one to three numbers (v is 0 where only
+    u is given); None unless every token of every line is a number and every line has one
+    to three."""
+    if len(starts) == 0:
+        return np.zeros((0, 2))
+    parsed = numbers_per_line(buf, starts, ends, np.float64)
+    if parsed is None:
+        return None
+    values, counts = parsed
+    if counts.min() < 1 or counts.max() > 3:
+        return None
+    if counts.min() == counts.max() == 2:
+        return values.reshape(-1, 2)
+    first = np.cumsum(counts) - counts
+    uv = np.zeros((len(counts), 2))
+    uv[:, 0] = values[first]
+    two = counts >= 2
+    uv[two, 1] = values[first[two] + 1]
+    return uv
+
+
 def _build(name: str, path: Path, scan: dict) -> PolygonMesh:
     """Check and resolve what a scan found, and make the mesh."""
     st: _Statements = scan["statements"]
@@ -313,7 +363,12 @@ def _build(name: str, path: Path, scan: dict) -> PolygonMesh:
             f"no faces (found {len(vertices)} vertices and {st.points_lines} point/line "
             "statements), expected at least one 'f' statement",
         )
-    for what, values, lines in (("vertex", vertices, scan["v_line"]), ("normal", normals, scan["n_line"])):
+    checked = (
+        ("vertex", vertices, scan["v_line"]),
+        ("normal", normals, scan["n_line"]),
+        ("texture coordinate", scan["texcoords"], scan["t_line"]),
+    )
+    for what, values, lines in checked:
         bad = np.flatnonzero(~np.isfinite(values).all(axis=1))
         if len(bad):
             k = int(bad[0])
@@ -332,6 +387,7 @@ def _build(name: str, path: Path, scan: dict) -> PolygonMesh:
         where = (scan["face_nn"], sizes, face_line)
         corner_normals = normals[_resolve(name, scan["n_index"], len(normals), where, "normal")]
     warn: list[str] = []
+    corner_uv = _corner_uv(name, scan, offsets, warn)
     if st.mtllib is not None and not (path.parent / st.mtllib).is_file():
         warn.append(f"{name}: material library {st.mtllib!r} not found; materials are kept by name")
     attr = st.face_attributes(face_line)
@@ -347,10 +403,49 @@ def _build(name: str, path: Path, scan: dict) -> PolygonMesh:
         materials=list(st.materials),
         groups=list(st.groups),
         corner_normals=corner_normals,
+        corner_uv=corner_uv,
         source=name,
         mtllib=st.mtllib,
         warnings=warn,
     )
+
+
+def _corner_uv(name: str, scan: dict, offsets: np.ndarray, warn: list[str]) -> np.ndarray | None:
+    """(C, 2) texture coordinates of the corners; None when no corner names one, or when
+    only some do (then ``warn`` gets a line naming the first face with a corner without)."""
+    has_t, sizes, face_line = scan["has_t"], scan["sizes"], scan["face_line"]
+    if not has_t.any():
+        return None
+    if not has_t.all():
+        named = np.add.reduceat(has_t.astype(np.int64), offsets[:-1])
+        short = np.flatnonzero(named < sizes)
+        f = int(short[0])
+        warn.append(
+            f"{name}:{int(face_line[f])}: {int(sizes[f] - named[f])} of this face's {int(sizes[f])} corners name no"
+            f" texture coordinate ({len(short)} of {len(sizes)} faces have such corners) while other corners do;"
+            " texture coordinates are dropped"
+        )
+        return None
+    texcoords = scan["texcoords"]
+    where = (scan["face_nt"], sizes, face_line)
+    return texcoords[_resolve(name, scan["t_index"], len(texcoords), where, "texture coordinate")]
+
+
+def _parse_texcoords(name: str, lines: list[list[str]], line_no: list[int]) -> np.ndarray:
+    """(N, 2) float64, (u, v) of each ``vt u [v [w]]`` line (v = 0 when left out)."""
+    out = np.zeros((len(lines), 2))
+    for k, toks in enumerate(lines):
+        try:
+            if not 2 <= len(toks) <= 4:
+                raise ValueError
+            row = [float(t) for t in toks[1:]]
+        except ValueError:
+            shown = _printable(" ".join(toks[1:])[:60])
+            raise MeshError(
+                name, f"texture coordinate {shown!r}, expected one to three numbers (u [v [w]])", line_no[k]
+            ) from None
+        out[k, : min(len(row), 2)] = row[:2]
+    return out
 
 
 def _parse_floats(name: str, lines: list[list[str]], line_no: list[int], what: str) -> np.ndarray:
@@ -374,18 +469,20 @@ def _parse_floats(name: str, lines: list[list[str]], line_no: list[int], what: s
 
 
 def _split_corners(tokens: list[str]):
-    """Corner tokens 'v', 'v/vt', 'v/vt/vn', 'v//vn', 'v//' -> vertex and normal strings.
+    """Corner tokens 'v', 'v/vt', 'v/vt/vn', 'v//vn', 'v//' -> vertex, texture coordinate
+    and normal strings ('' for a corner without a texture coordinate).
 
     The normal list is None unless every corner names a normal.
     """
     if not any("/" in t for t in tokens):
-        return tokens, None
+        return tokens, [""] * len(tokens), None
     parts = [t.split("/") for t in tokens]
     v_tok = [p[0] for p in parts]
+    t_tok = [p[1] if len(p) > 1 else "" for p in parts]
     n_tok = [p[2] if len(p) > 2 else "" for p in parts]
     if all(n_tok):
-        return v_tok, n_tok
-    return v_tok, None
+        return v_tok, t_tok, n_tok
+    return v_tok, t_tok, None
 
 
 _INT64 = (-(2**63), 2**63 - 1)
@@ -429,9 +526,12 @@ def _resolve(name, idx, n_total, where, what) -> np.ndarray:
 
 
 def write_obj(path, mesh: PolygonMesh, corners: np.ndarray, corner_output: np.ndarray, normals: np.ndarray):
-    """Write ``v`` per input vertex, ``vn`` per output normal and ``f v//vn`` per face.
+    """Write ``v`` per input vertex, ``vn`` per output normal and ``f v//vn`` per face; with
+    ``mesh.corner_uv``, also ``vt`` per distinct texture coordinate (in the order of first
+    use) and ``f v/vt/vn``. OBJ indexes ``vt`` apart from ``v`` and ``vn``, so a texture
+    seam needs no extra vertex: the corners at it name different ``vt``.
 
-    Positions are written in the shortest decimal that reads back as the same float64
+    Positions and texture coordinates are written in the shortest decimal that reads back as the same float64
     (Python's repr), so a file read and written again keeps every coordinate bit for bit.
     Normals are unit vectors written to 6 decimals (``%.6f``): each component within
     5e-7, a direction within about 1e-6 radians, which no renderer or test resolves.
@@ -443,7 +543,10 @@ def write_obj(path, mesh: PolygonMesh, corners: np.ndarray, corner_output: np.nd
     normals : (N, 3) float64, one per output vertex
     """
     v = mesh.vertices
-    for what, values in (("vertex position", v), ("normal", normals)):
+    checked = [("vertex position", v), ("normal", normals)]
+    if mesh.corner_uv is not None:
+        checked.append(("texture coordinate", mesh.corner_uv))
+    for what, values in checked:
         bad = np.flatnonzero(~np.isfinite(values).all(axis=1))
         if len(bad):
             raise PhongError(f"{path}: cannot write {what} {int(bad[0])} = {values[bad[0]].tolist()}, not finite")
@@ -451,16 +554,21 @@ def write_obj(path, mesh: PolygonMesh, corners: np.ndarray, corner_output: np.nd
     if mesh.mtllib:
         head += f"mtllib {_printable(mesh.mtllib)}\n"
     parts = [head.encode("utf-8", "backslashreplace"), textfmt.shortest_lines("v ", v)]
+    ti = None
+    if mesh.corner_uv is not None:
+        uv, uv_index = unique_rows(mesh.corner_uv[corners])
+        parts.append(textfmt.shortest_lines("vt ", uv))
+        ti = uv_index + 1
     parts.append(textfmt.fixed_lines("vn ", normals, 6))
     vi = mesh.corner_vertices[corners] + 1
     ni = corner_output[corners] + 1
-    parts += _face_lines(mesh, vi, ni)
+    parts += _face_lines(mesh, vi, ni, ti)
     with atomic_output(path, "wb") as fh:
         fh.write(b"".join(parts))
 
 
-def _face_lines(mesh: PolygonMesh, vi: np.ndarray, ni: np.ndarray) -> list[bytes]:
-    """The 'f a//b ...' lines, with ``g``/``usemtl``/``s`` statements where attributes change."""
+def _face_lines(mesh: PolygonMesh, vi: np.ndarray, ni: np.ndarray, ti: np.ndarray | None) -> list[bytes]:
+    """The 'f a//b ...' (or 'f a/t/b ...') lines, with ``g``/``usemtl``/``s`` statements where attributes change."""
     heads = _attribute_statements(mesh)
     cuts = [*heads, mesh.n_faces] if heads else [0, mesh.n_faces]
     out = []
@@ -468,7 +576,8 @@ def _face_lines(mesh: PolygonMesh, vi: np.ndarray, ni: np.ndarray) -> list[bytes
         if a in heads:
             out.append(heads[a].encode("utf-8", "backslashreplace"))
         s, e = mesh.face_offsets[a], mesh.face_offsets[b]
-        out.append(textfmt.face_lines(vi[s:e], ni[s:e], mesh.face_offsets[a : b + 1] - s))
+        t = None if ti is None else ti[s:e]
+        out.append(textfmt.face_lines(vi[s:e], ni[s:e], mesh.face_offsets[a : b + 1] - s, t))
     return out
 
 

@@ -35,6 +35,8 @@ _TYPES = {
 
 _FORMATS = ("ascii", "binary_little_endian", "binary_big_endian")
 _INDEX_LISTS = ("vertex_indices", "vertex_index")
+#: Vertex texture coordinate property pairs, in the order they are looked for.
+_UV_PAIRS = (("s", "t"), ("u", "v"), ("texture_u", "texture_v"))
 
 
 class _Element:
@@ -112,6 +114,13 @@ def read_ply(path: str | Path) -> PolygonMesh:
     """Read vertices (x, y, z and optional nx, ny, nz) and polygon faces (a ``face``
     element's ``vertex_indices`` list, and/or ``tristrips``) of a PLY file.
 
+    Texture coordinates: the vertex properties ``s t``, ``u v`` or ``texture_u texture_v``
+    (the first pair present, any scalar type) give each corner its vertex's; a face
+    ``texcoord`` list (2k numbers for a face of k corners: u0 v0 u1 v1 ..., as some
+    exporters write) gives them per corner and is preferred when both are there. Only
+    faces of the ``face`` element carry a ``texcoord`` list: with triangle strips too,
+    the strips' corners would have none, so the mesh then gets vertex coordinates or none.
+
     Triangle strips: each list holds strips separated by -1; a strip v0 v1 v2 v3 ...
     gives (v0 v1 v2), (v2 v1 v3), (v2 v3 v4), ... (every other triangle reversed, so all
     agree with the first), and the triangles with a repeated vertex (the strips' zero-area
@@ -135,10 +144,15 @@ def read_ply(path: str | Path) -> PolygonMesh:
     for axis in "xyz":
         if vert_el.prop(axis) is None or vert_el.prop(axis)[2] is not None:
             raise MeshError(name, f"vertex element has no property {axis!r}", vert_el.line)
-    wanted = {"vertex": ["x", "y", "z", "nx", "ny", "nz"]}
+    uv_pair = next((pair for pair in _UV_PAIRS if _scalar(vert_el, pair[0]) and _scalar(vert_el, pair[1])), None)
+    wanted = {"vertex": ["x", "y", "z", "nx", "ny", "nz", *(uv_pair or ())]}
     for el in (face_el, strip_el):
         if el is not None:
             wanted[el.name] = [_index_list(el)]
+    face_uv = face_el is not None and (strip_el is None or strip_el.count == 0)
+    face_uv = face_uv and (face_el.prop("texcoord") or ("", "", None))[2] is not None
+    if face_uv:
+        wanted["face"].append("texcoord")
     if fmt == "ascii":
         data = _read_ascii(name, raw, start, header_lines, elements, wanted)
     else:
@@ -178,7 +192,52 @@ def read_ply(path: str | Path) -> PolygonMesh:
     if all(k in vert for k in ("nx", "ny", "nz")):
         vn = np.stack([vert["nx"], vert["ny"], vert["nz"]], axis=1).astype(np.float64)
         corner_normals = vn[corners]
-    return PolygonMesh(vertices, offsets, corners, corner_normals=corner_normals, source=name)
+    corner_uv = _face_texcoords(name, data, sizes) if face_uv else None
+    if corner_uv is None and uv_pair is not None:
+        uv = np.stack([vert[uv_pair[0]], vert[uv_pair[1]]], axis=1).astype(np.float64)
+        bad = np.flatnonzero(~np.isfinite(uv).all(axis=1))
+        if len(bad):
+            raise MeshError(
+                name,
+                f"vertex {int(bad[0])} has texture coordinates {' '.join(uv_pair)} = {uv[bad[0]].tolist()},"
+                " expected finite numbers",
+                _line(data, "vertex", bad[0]),
+            )
+        corner_uv = uv[corners]
+    return PolygonMesh(vertices, offsets, corners, corner_normals=corner_normals, corner_uv=corner_uv, source=name)
+
+
+def _scalar(el: _Element, name: str) -> bool:
+    prop = el.prop(name)
+    return prop is not None and prop[2] is None
+
+
+def _face_texcoords(name, data, sizes) -> np.ndarray | None:
+    """(C, 2) from the face element's ``texcoord`` lists (finite, or a MeshError), or
+    None with a warning when some list does not hold 2k numbers for its k corners (an
+    exporter's empty list for an untextured face, say): the mesh is read without them."""
+    import warnings
+
+    k, items = data["face"]["texcoord"]
+    wrong = np.flatnonzero(k != 2 * sizes)
+    if len(wrong):
+        f = int(wrong[0])
+        line = _line(data, "face", f)
+        where = f"{name}:{line}" if line is not None else name
+        warnings.warn(
+            f"{where}: face {f} has {int(sizes[f])} corners and a texcoord list of {int(k[f])} numbers, not"
+            f" {2 * int(sizes[f])} ({len(wrong)} faces like it); the face texture coordinates are dropped",
+            stacklevel=3,
+        )
+        return None
+    uv = np.asarray(items, dtype=np.float64).reshape(-1, 2)
+    bad = np.flatnonzero(~np.isfinite(uv).all(axis=1))
+    if len(bad):
+        f = int(np.searchsorted(np.cumsum(sizes), bad[0], side="right"))
+        raise MeshError(
+            name, f"face {f} has texcoord {uv[bad[0]].tolist()}, expected finite numbers", _line(data, "face", f)
+        )
+    return uv
 
 
 _TYPES_KIND = {t: t[0] for t in set(_TYPES.values())}
@@ -482,24 +541,39 @@ def fits_float32(values: np.ndarray) -> bool:
     return bool(np.isfinite(f).all() and not ((f < np.finfo(np.float32).tiny) & (values != 0)).any())
 
 
-def write_ply(path, positions: np.ndarray, normals: np.ndarray, face_offsets: np.ndarray, corners: np.ndarray):
-    """Binary little-endian PLY with per-vertex normals and polygon faces.
+def write_ply(
+    path,
+    positions: np.ndarray,
+    normals: np.ndarray,
+    face_offsets: np.ndarray,
+    corners: np.ndarray,
+    uv: np.ndarray | None = None,
+):
+    """Binary little-endian PLY with per-vertex normals (and texture coordinates ``s t``
+    when ``uv`` is given) and polygon faces.
 
     Positions are float32, or double when some coordinate does not fit float32 (beyond
     3.4e38 or a non-zero one below 1.2e-38), so no coordinate is ever written as inf or
-    0; normals (unit vectors) are float32. Faces of more than 255 corners get an int
-    list count instead of uchar.
+    0; normals (unit vectors) are float32, texture coordinates float32 or double by the
+    same rule as positions. Faces of more than 255 corners get an int list count instead
+    of uchar.
 
-    positions, normals : (N, 3); face_offsets : (F + 1,); corners : (C,) into positions
+    positions, normals : (N, 3); uv : (N, 2) or None; face_offsets : (F + 1,);
+    corners : (C,) into positions
     """
     positions = np.asarray(positions, dtype=np.float64)
     normals = np.asarray(normals, dtype=np.float64)
-    for what, values in (("vertex position", positions), ("normal", normals)):
+    checked = [("vertex position", positions), ("normal", normals)]
+    if uv is not None:
+        uv = np.asarray(uv, dtype=np.float64)
+        checked.append(("texture coordinate", uv))
+    for what, values in checked:
         bad = np.flatnonzero(~np.isfinite(values).all(axis=1))
         if len(bad):
             raise PhongError(f"{path}: cannot write {what} {int(bad[0])} = {values[bad[0]].tolist()}, not finite")
     n, f = len(positions), len(face_offsets) - 1
     pos_type = "f4" if fits_float32(positions) else "f8"
+    uv_type = "f4" if uv is None or fits_float32(uv) else "f8"
     sizes = np.diff(face_offsets)
     count_type = "u1" if sizes.max(initial=0) <= 255 else "i4"
     names = {"f4": "float", "f8": "double", "u1": "uchar", "i4": "int"}
@@ -508,11 +582,15 @@ def write_ply(path, positions: np.ndarray, normals: np.ndarray, face_offsets: np
         f"element vertex {n}\n"
         + "".join(f"property {names[pos_type]} {a}\n" for a in "xyz")
         + "property float nx\nproperty float ny\nproperty float nz\n"
-        f"element face {f}\nproperty list {names[count_type]} int vertex_indices\nend_header\n"
+        + ("" if uv is None else "".join(f"property {names[uv_type]} {a}\n" for a in "st"))
+        + f"element face {f}\nproperty list {names[count_type]} int vertex_indices\nend_header\n"
     )
-    vert = np.empty(n, dtype=[("p", "<" + pos_type, 3), ("n", "<f4", 3)])
+    fields = [("p", "<" + pos_type, 3), ("n", "<f4", 3)] + ([] if uv is None else [("t", "<" + uv_type, 2)])
+    vert = np.empty(n, dtype=fields)
     vert["p"] = positions
     vert["n"] = normals
+    if uv is not None:
+        vert["t"] = uv
     # each face record: the count, then int32 indices; built as one byte buffer
     cs = np.dtype(count_type).itemsize
     rec_len = cs + 4 * sizes

@@ -164,11 +164,12 @@ def numbers_per_line(
 
 @njit(cache=True, nogil=True)
 def _index_kernel(buf, starts, ends):
-    """OBJ corners of face line bodies: (status, sizes, vertex, normal, all_normals).
+    """OBJ corners of face line bodies:
+    (status, sizes, vertex, texcoord, has_texcoord, normal, all_normals).
 
     A corner is INT, INT/[INT], INT//[INT] or INT/INT/[INT] (INT: [+-]digits, no
     overflow), corners separated by spaces, tabs or CRs. status 0: read; 1: something
-    else (the line reader names it).
+    else (the line reader names it). ``has_texcoord[k]``: corner k names a ``vt``.
     """
     n_faces = starts.shape[0]
     sizes = np.zeros(n_faces, np.int64)
@@ -183,6 +184,8 @@ def _index_kernel(buf, starts, ends):
             inside = not blank
         total += sizes[f]
     vertex = np.zeros(total, np.int64)
+    texcoord = np.zeros(total, np.int64)
+    has_texcoord = np.zeros(total, np.bool_)
     normal = np.zeros(total, np.int64)
     all_normals = True
     k = 0
@@ -204,11 +207,11 @@ def _index_kernel(buf, starts, ends):
                     neg = buf[j] == 45
                     j += 1
                     if j >= e or not (48 <= buf[j] <= 57):
-                        return 1, sizes, vertex, normal, False
+                        return 1, sizes, vertex, texcoord, has_texcoord, normal, False
                 value = np.int64(0)
                 while j < e and 48 <= buf[j] <= 57:
                     if value > limit:
-                        return 1, sizes, vertex, normal, False
+                        return 1, sizes, vertex, texcoord, has_texcoord, normal, False
                     value = value * 10 + (buf[j] - 48)
                     has[part] = True
                     j += 1
@@ -216,29 +219,34 @@ def _index_kernel(buf, starts, ends):
                 if j < e and buf[j] == SLASH:
                     part += 1
                     if part > 2:
-                        return 1, sizes, vertex, normal, False
+                        return 1, sizes, vertex, texcoord, has_texcoord, normal, False
                     j += 1
                     continue
                 break
             if j < e and not (buf[j] == SPACE or buf[j] == TAB or buf[j] == CR):
-                return 1, sizes, vertex, normal, False
+                return 1, sizes, vertex, texcoord, has_texcoord, normal, False
             if not has[0]:
-                return 1, sizes, vertex, normal, False
+                return 1, sizes, vertex, texcoord, has_texcoord, normal, False
             vertex[k] = vals[0]
+            if has[1]:
+                texcoord[k] = vals[1]
+                has_texcoord[k] = True
             if has[2]:
                 normal[k] = vals[2]
             else:
                 all_normals = False
             k += 1
-    return 0, sizes, vertex, normal, all_normals
+    return 0, sizes, vertex, texcoord, has_texcoord, normal, all_normals
 
 
 def obj_corners(buf: np.ndarray, starts: np.ndarray, ends: np.ndarray):
-    """(sizes, vertex indices, normal indices or None) of OBJ face line bodies, as written
-    (1-based or negative); None when some corner is not a plain integer form."""
-    status, sizes, vertex, normal, all_normals = _index_kernel(
+    """(sizes, vertex indices, texture coordinate indices, which corners name one, normal
+    indices or None) of OBJ face line bodies, as written (1-based or negative); None when
+    some corner is not a plain integer form. The texture coordinate index of a corner
+    without one is 0."""
+    status, sizes, vertex, texcoord, has_texcoord, normal, all_normals = _index_kernel(
         buf, np.ascontiguousarray(starts, np.int64), np.ascontiguousarray(ends, np.int64)
     )
     if status:
         return None
-    return sizes, vertex, (normal if all_normals and len(vertex) else None)
+    return sizes, vertex, texcoord, has_texcoord, (normal if all_normals and len(vertex) else None)

@@ -34,10 +34,10 @@ def _put_int(buf, pos, value, min_width):
 
 
 @njit(cache=True, nogil=True)
-def _faces_kernel(vi, ni, offsets):
+def _faces_kernel(vi, ti, ni, offsets, with_t):
     c = vi.shape[0]
     f = offsets.shape[0] - 1
-    buf = np.empty(c * 44 + f * 3, np.uint8)  # two 20-digit numbers, '//' and a separator
+    buf = np.empty(c * 66 + f * 3, np.uint8)  # three 20-digit numbers, two '/' and a separator
     pos = 0
     for face in range(f):
         buf[pos] = 102  # 'f'
@@ -46,17 +46,24 @@ def _faces_kernel(vi, ni, offsets):
             buf[pos] = 32
             pos = _put_int(buf, pos + 1, vi[k], 1)
             buf[pos] = 47
-            buf[pos + 1] = 47
-            pos = _put_int(buf, pos + 2, ni[k], 1)
+            if with_t:
+                pos = _put_int(buf, pos + 1, ti[k], 1)
+            else:
+                pos += 1
+            buf[pos] = 47
+            pos = _put_int(buf, pos + 1, ni[k], 1)
         buf[pos] = 10
         pos += 1
     return buf[:pos]
 
 
-def face_lines(vi: np.ndarray, ni: np.ndarray, offsets: np.ndarray) -> bytes:
-    """'f v//n v//n ...' lines: vi, ni (C,) 1-based indices, offsets (F + 1,) into them."""
+def face_lines(vi: np.ndarray, ni: np.ndarray, offsets: np.ndarray, ti: np.ndarray | None = None) -> bytes:
+    """'f v//n v//n ...' lines, or 'f v/t/n ...' with ``ti``: vi, ni, ti (C,) 1-based
+    indices, offsets (F + 1,) into them."""
+    vi = np.ascontiguousarray(vi, np.int64)
+    t = vi if ti is None else np.ascontiguousarray(ti, np.int64)
     return _faces_kernel(
-        np.ascontiguousarray(vi, np.int64), np.ascontiguousarray(ni, np.int64), np.ascontiguousarray(offsets)
+        vi, t, np.ascontiguousarray(ni, np.int64), np.ascontiguousarray(offsets), ti is not None
     ).tobytes()
 
 

@@ -40,8 +40,10 @@ class NormalsResult:
     face_sign : (F,) int8, +1 input winding kept, -1 face flipped
     face_class : (F,) int64, equivalence class of each face
     corner_normal : (C, 3) float64, unit normal of each corner (same order as the input)
-    corner_output : (C,) int64, output vertex of each corner (vertices split per fan)
-    n_output : int, number of output vertices
+    corner_output : (C,) int64, output vertex of each corner (vertices split per fan);
+        texture coordinates play no part: a writer that stores one uv per vertex splits
+        these again at texture seams (``app.meshio.texcoords.split_by_uv``)
+    n_output : int, number of output vertices (position + normal pairs, before any uv split)
     stats : dict, the report (see :meth:`report`)
     """
 
