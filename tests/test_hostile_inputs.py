@@ -15,6 +15,7 @@ import warnings
 
 import numpy as np
 import pytest
+from gltf_helpers import glb_bytes, triangle_glb
 
 from app.cli import main
 
@@ -96,6 +97,21 @@ CORPUS = {
     "zero_triangles.stl": (_stl_binary(np.zeros((0, 9))), ERROR),
     "nan_binary.stl": (_stl_binary([[np.nan, 0, 0, 1, 0, 0, 0, 1, 0]]), ERROR),
     "valid_binary.stl": (_stl_binary([[0, 0, 0, 1, 0, 0, 0, 1, 0], [1, 0, 0, 1, 1, 0, 0, 1, 0]]), OK),
+    # OBJ texture coordinates
+    "textured.obj": ((TRI + "vt 0 0\nvt 1 0\nvt 0 1 0\nf 1/1 2/2 3/3\n").encode(), OK),
+    "vt_out_of_range.obj": ((TRI + "vt 0 0\nf 1/1 2/2 3/1\n").encode(), ERROR),
+    "nan_vt.obj": ((TRI + "vt nan 0\nf 1/1 2/1 3/1\n").encode(), ERROR),
+    # glTF
+    "valid.glb": (triangle_glb([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]], [0, 1, 2, 0, 2, 3]), OK),
+    "textured.glb": (triangle_glb([[0, 0, 0], [1, 0, 0], [0, 1, 0]], [0, 1, 2], uv=[[0, 0], [1, 0], [0, 1]]), OK),
+    "bad_magic.glb": (b"GLTF" + bytes(20), ERROR),
+    "cut.glb": (triangle_glb([[0, 0, 0], [1, 0, 0], [0, 1, 0]], [0, 1, 2])[:-7], ERROR),
+    "no_mesh.glb": (glb_bytes({"asset": {"version": "2.0"}, "scenes": [{"nodes": []}], "scene": 0}), ERROR),
+    "points.glb": (triangle_glb([[0, 0, 0], [1, 0, 0], [0, 1, 0]], [0, 1, 2], mode=0), ERROR),
+    "nan.glb": (triangle_glb([[np.nan, 0, 0], [1, 0, 0], [0, 1, 0]], [0, 1, 2]), ERROR),
+    "index.glb": (triangle_glb([[0, 0, 0], [1, 0, 0], [0, 1, 0]], [0, 1, 5]), ERROR),
+    "noise.glb": (b"glTF" + struct.pack("<II", 2, 4012) + RNG.integers(0, 256, 4000, dtype=np.uint8).tobytes(), ERROR),
+    "garbage.gltf": (b"not json at all", ERROR),
     # other names
     "unknown.xyz": ((TRI + "f 1 2 3\n").encode(), ERROR),
 }
@@ -169,7 +185,7 @@ def test_truncations_of_valid_files_are_answered_cleanly(capsys, tmp_path, rende
 
     sphere = trimesh.creation.icosphere(subdivisions=1)
     sources = {}
-    for ext in ("obj", "off", "ply", "stl"):
+    for ext in ("obj", "off", "ply", "stl", "glb"):
         p = tmp_path / f"whole.{ext}"
         sphere.export(p)
         sources[ext] = p.read_bytes()

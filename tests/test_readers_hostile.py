@@ -9,6 +9,7 @@ import warnings
 
 import numpy as np
 import pytest
+from gltf_helpers import triangle_glb
 
 from app.errors import MeshError, PhongError
 from app.mesh import PolygonMesh
@@ -574,6 +575,7 @@ def fuzz_seeds():
         ("s.ply", strips),
         ("a.stl", ascii_stl(STL_TRIS).encode()),
         ("b.stl", binary_stl(STL_TRIS)),
+        ("t.glb", triangle_glb(VERTS[:4], [0, 1, 2, 0, 2, 3], uv=VERTS[:4, :2])),
     ]
 
 
