@@ -19,6 +19,9 @@ from app.render.lights import Rig
 from app.render.shaders import program, set_uniforms
 
 PIPELINES = ("phong", "plain")
+GEOMETRIES = ("flat", "curved")  # --geometry: the paper's flat facets, or the edge cubics (issue 14)
+CURVED_GEOMETRY_MODES = ("linear", "quadratic", "pn")
+TESSELLATION_VERSION = 400  # OpenGL 4.0: tessellation shaders
 OCCLUDED = ("field", "linear")  # what a curved mode shows where its field faces away (shaders/phong.frag)
 
 
@@ -68,11 +71,31 @@ class Scene:
             self._vaos[key] = prog.ctx.vertex_array(prog, content)
         return self._vaos[key]
 
+    def patch_vertex_array(self, primitive: str, prog):
+        """The vertex array of ``--geometry curved``'s patches: "tri" (every triangle,
+        app/render/patches.py) or "quad"; None where the mesh has none."""
+        key = ("patch_" + primitive, id(prog))
+        if key not in self._vaos:
+            if primitive == "tri":
+                if "patch_tri" not in self.buffers:
+                    from app.render.patches import patch_triangles
+
+                    data = patch_triangles(self.geometry)
+                    self.buffers["patch_tri"] = prog.ctx.buffer(data.tobytes()) if len(data) else None
+                buffer, layout = self.buffers["patch_tri"], "3f 3f"
+            else:
+                buffer, layout = self.buffers.get("quad"), "3f 3f 3x4"
+            if buffer is None:
+                return None
+            self._vaos[key] = prog.ctx.vertex_array(prog, [(buffer, layout, "in_position", "in_normal")])
+        return self._vaos[key]
+
     def release(self):
         for vao in self._vaos.values():
             vao.release()
         for b in self.buffers.values():
-            b.release()
+            if b is not None:
+                b.release()
 
 
 class Renderer:
@@ -114,12 +137,59 @@ class Renderer:
             self._programs[key] = prog
         return self._programs[key]
 
+    def check_geometry(self, geometry: str, mode: str) -> None:
+        """PhongError, before any drawing, for a ``--geometry`` this context or mode cannot draw."""
+        if geometry not in GEOMETRIES:
+            raise PhongError(f"--geometry {geometry!r}: expected one of {', '.join(GEOMETRIES)}")
+        if geometry == "curved":
+            if self.ctx.version_code < TESSELLATION_VERSION:
+                v = self.ctx.version_code
+                raise PhongError(
+                    f"--geometry curved needs OpenGL 4.0 tessellation shaders; this context is OpenGL "
+                    f"{v // 100}.{v % 100 // 10}: use --geometry flat"
+                )
+            if mode not in CURVED_GEOMETRY_MODES:
+                raise PhongError(f"--geometry curved shades with {', '.join(CURVED_GEOMETRY_MODES)}, not --mode {mode}")
+
+    def curved_program(self, primitive: str, mode: str, aovs: tuple[str, ...] = AOVS):
+        """The ``--geometry curved`` program for "tri" or "quad" patches in ``mode``
+        (shaders/curved.*)."""
+        key = ("curved_" + primitive, mode, self.occluded, aovs)
+        if key not in self._programs:
+            defines = {"MODE": str(MODES.index(mode)), "QUAD": "1" if primitive == "quad" else "0"}
+            defines.update({f"OUT_{name.upper()}": str(i) for i, name in enumerate(aovs)})
+            if self.occluded == "linear":
+                defines["OCCLUDED_LINEAR"] = "1"
+            self._programs[key] = program(self.ctx, "curved.vert", "curved.frag", defines=defines,
+                                          tess_control="curved.tesc", tess_evaluation="curved.tese")  # fmt: skip
+        return self._programs[key]
+
+    def _draw_curved(self, scene: Scene, mode: str, uniforms: dict, aovs) -> None:
+        import moderngl
+
+        uniforms = {**uniforms, "u_viewport": tuple(float(x) for x in self.ctx.viewport[2:])}
+        for primitive, corners in (("tri", 3), ("quad", 4)):
+            prog = self.curved_program(primitive, mode, aovs)
+            vao = scene.patch_vertex_array(primitive, prog)
+            if vao is None:
+                continue
+            set_uniforms(prog, uniforms)
+            self.ctx.patch_vertices = corners
+            vao.render(moderngl.PATCHES)
+
     def scene(self, geometry: ShadingGeometry) -> Scene:
         return Scene(self, geometry)
 
     # ------------------------------------------------------------------ drawing
     def draw(
-        self, scene: Scene, camera: Camera, mode: str, rig: Rig, pipeline: str = "phong", aovs: tuple[str, ...] = AOVS
+        self,
+        scene: Scene,
+        camera: Camera,
+        mode: str,
+        rig: Rig,
+        pipeline: str = "phong",
+        aovs: tuple[str, ...] = AOVS,
+        geometry: str = "flat",
     ) -> None:
         """Draw into the bound framebuffer (depth test on, no culling: both sides are lit),
         writing ``aovs`` to its attachments 0, 1, ... in that order.
@@ -127,6 +197,8 @@ class Renderer:
         pipeline "phong" draws triangles, triangle pairs and quads through the geometry
         shaders; "plain" draws every face fanned into triangles with the cheapest
         per-fragment linear Phong (no geometry shader), the baseline of the render benchmark.
+        ``geometry`` "curved" (pipeline "phong") tessellates every face into the patch of its
+        edge cubics instead (shaders/curved.*, issue 14).
         """
         import moderngl
 
@@ -156,6 +228,9 @@ class Renderer:
             "u_shininess": float(rig.shininess),
             "u_exposure": float(rig.exposure),
         }
+        if geometry != "flat":
+            self.check_geometry(geometry, mode)
+            return self._draw_curved(scene, mode, uniforms, aovs)
         kinds = ["plain"] if pipeline == "plain" else ["tri", "pair", "quad"]
         for primitive in kinds:
             if primitive not in scene.buffers:
@@ -238,14 +313,17 @@ class Renderer:
         samples: int = 1,
         pipeline: str = "phong",
         aovs: tuple[str, ...] = AOVS,
+        geometry: str = "flat",
     ) -> Frame:
         """Render offscreen and read the images of ``aovs`` back (the others are None)."""
         rig = rig or Rig()
         aovs = check_aovs(aovs)
-        resolve = self.render_to(scene, camera, mode, size, rig, samples, pipeline, aovs=aovs)
+        self.check_geometry(geometry, mode)
+        resolve = self.render_to(scene, camera, mode, size, rig, samples, pipeline, aovs=aovs, geometry=geometry)
         return self._read(resolve, size, rig, scene.geometry, aovs)
 
-    def render_to(self, scene, camera, mode, size, rig, samples=1, pipeline="phong", tag="", overlay=None, aovs=AOVS):
+    def render_to(self, scene, camera, mode, size, rig, samples=1, pipeline="phong", tag="", overlay=None, aovs=AOVS,
+                  geometry="flat"):  # fmt: skip
         """Render into the cached offscreen target ``tag`` and resolve it on the GPU; the
         single-sample framebuffer with one attachment per AOV in ``aovs`` (beauty
         premultiplied by coverage; normal; position), in that order.
@@ -260,7 +338,7 @@ class Renderer:
             # the surface is seen at a grazing angle.
             self.ctx.polygon_offset = OVERLAY_POLYGON_OFFSET
         try:
-            self.draw(scene, camera, mode, rig, pipeline, aovs)
+            self.draw(scene, camera, mode, rig, pipeline, aovs, geometry)
         finally:
             self.ctx.polygon_offset = (0.0, 0.0)
         if overlay is not None:

@@ -65,18 +65,33 @@ def expand(name: str, defines: dict[str, str] | None = None) -> tuple[str, list[
     return "\n".join(lines) + "\n", files
 
 
-def program(ctx, vertex: str, fragment: str, geometry: str | None = None, defines: dict | None = None):
-    """Compile and link a program from shader file names; ShaderError names file:line."""
+def program(
+    ctx,
+    vertex: str,
+    fragment: str,
+    geometry: str | None = None,
+    defines: dict | None = None,
+    tess_control: str | None = None,
+    tess_evaluation: str | None = None,
+    varyings: tuple[str, ...] = (),
+):
+    """Compile and link a program from shader file names; ShaderError names file:line.
+    ``varyings``: outputs to capture by transform feedback (the tests read tessellated
+    vertices so)."""
     import moderngl
 
     stages = {"vertex_shader": vertex, "fragment_shader": fragment}
     if geometry:
         stages["geometry_shader"] = geometry
+    if tess_control:
+        stages["tess_control_shader"] = tess_control
+    if tess_evaluation:
+        stages["tess_evaluation_shader"] = tess_evaluation
     sources, tables = {}, {}
     for stage, name in stages.items():
         sources[stage], tables[stage] = expand(name, defines)
     try:
-        return ctx.program(**sources)
+        return ctx.program(**sources, varyings=varyings) if varyings else ctx.program(**sources)
     except moderngl.Error as exc:
         raise ShaderError(_locate(str(exc), stages, tables)) from None
 
