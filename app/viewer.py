@@ -19,7 +19,7 @@ import numpy as np
 from app.cliargs import count
 from app.errors import PhongError
 from app.render import MODES
-from app.render.command import add_view_arguments
+from app.render.command import add_geometry_argument, add_view_arguments
 from app.resources import mesh as shipped_mesh
 
 BACKGROUND = (0.11, 0.11, 0.12)
@@ -35,6 +35,7 @@ KEYS_HELP = """keys:
   d      angle between linear and quadratic normals (colour map, 0 to 60 degrees)
   w      wireframe overlay                n    normal whiskers at the corners
   r      auto-rotate                      f    frame the mesh
+  c      geometry: flat / curved (the edge cubics; linear, quadratic and pn modes)
   p      save a screenshot (PNG)          o    open the next mesh in the folder
   h      this help                        esc  quit
 mouse: drag orbits (arcball), right- or shift-drag pans, wheel zooms; drop a file to open it"""
@@ -60,6 +61,7 @@ def add_parser(sub) -> None:
         default=None,
         help="the file's normals or the normals engine's (default: the file's when it has them)",
     )
+    add_geometry_argument(p)
     p.add_argument("--keys", default="", metavar='"s d"', help="key presses to replay first (space-separated; "
                    "names: space, esc, 1-4, letters, drop:PATH; default none)")  # fmt: skip
     p.add_argument(
@@ -105,7 +107,7 @@ def turn(basis: np.ndarray, q: np.ndarray) -> np.ndarray:
 class Viewer:
     """The window's state and its frame; keys and mouse change the state."""
 
-    def __init__(self, window, size, mesh_path, mode, view, samples, normals_source, up="y"):
+    def __init__(self, window, size, mesh_path, mode, view, samples, normals_source, up="y", geometry="flat"):
         import moderngl
 
         from app.render.camera import orbit_basis
@@ -121,6 +123,10 @@ class Viewer:
         self.samples = samples
         self.normals_source = normals_source
         self.mode = mode
+        self.geometry = "flat"
+        if geometry != "flat":
+            self.renderer.check_geometry(geometry, "quadratic")  # this context's version: a PhongError
+            self.geometry = geometry
         self.split = False
         self.split_at = 0.5
         self.diff = False
@@ -216,11 +222,13 @@ class Viewer:
         two = self.split or self.diff
         left_mode, right_mode = ("linear", "quadratic") if two else (self.mode, self.mode)
         left = self.renderer.render_to(self.scene, camera, left_mode, size, rig, self.samples, tag="left",
-                                       overlay=overlay, aovs=VIEWER_AOVS)  # fmt: skip
+                                       overlay=overlay, aovs=VIEWER_AOVS,
+                                       geometry=self.geometry_for(left_mode))  # fmt: skip
         right = left
         if two:
             right = self.renderer.render_to(self.scene, camera, right_mode, size, rig, self.samples, tag="right",
-                                            overlay=overlay, aovs=VIEWER_AOVS)  # fmt: skip
+                                            overlay=overlay, aovs=VIEWER_AOVS,
+                                            geometry=self.geometry_for(right_mode))  # fmt: skip
         if self.display is None or self.display.size != tuple(size):
             self.display = ctx.framebuffer(color_attachments=[ctx.texture(size, 4)])
         self.display.use()
@@ -239,6 +247,13 @@ class Viewer:
         self.frame_ms = (time.perf_counter() - t0) * 1000
         self.update_title()
 
+    def geometry_for(self, mode: str) -> str:
+        """The geometry a mode is drawn with: curved where asked and the mode shades curved
+        geometry (linear, quadratic, pn); flat and gouraud stay on the facets."""
+        from app.render.renderer import CURVED_GEOMETRY_MODES
+
+        return self.geometry if mode in CURVED_GEOMETRY_MODES else "flat"
+
     def update_title(self):
         import glfw
 
@@ -246,6 +261,9 @@ class Viewer:
                                                                else self.mode)  # fmt: skip
         extras = " ".join(n for n, on in (("wire", self.wire), ("whiskers", self.whiskers), ("rotate", self.rotate))
                           if on)  # fmt: skip
+        if self.geometry == "curved":
+            curved = self.split or self.diff or self.geometry_for(self.mode) == "curved"
+            shown += " + curved geometry" if curved else " (flat geometry: curved shades linear, quadratic, pn)"
         title = (f"phong-revisited - {shown} - {self.mesh_path.name} - {self.mesh.n_faces} faces - "
                  f"{self.frame_ms:.1f} ms {extras}")  # fmt: skip
         if self.title_note:
@@ -282,6 +300,15 @@ class Viewer:
             self.split, self.diff = not self.split, False
         elif name == "d":
             self.diff, self.split = not self.diff, False
+        elif name == "c":
+            want = "curved" if self.geometry == "flat" else "flat"
+            try:
+                self.renderer.check_geometry(want, "quadratic")
+                self.geometry = want
+                print(f"geometry: {want}", flush=True)
+            except PhongError as exc:
+                self.title_note = str(exc)
+                print(exc, flush=True)
         elif name == "w":
             self.wire = not self.wire
         elif name == "n":
@@ -334,14 +361,14 @@ def _key_names():
     import glfw
 
     names = {glfw.KEY_SPACE: "space", glfw.KEY_ESCAPE: "esc"}
-    for ch in "12345sdwnrfpoh":
+    for ch in "12345sdcwnrfpoh":
         names[getattr(glfw, f"KEY_{ch.upper()}")] = ch
     return names
 
 
 def parse_keys(text: str) -> list[str]:
     keys = text.split()
-    valid = {"space", "esc", "1", "2", "3", "4", "5", *"sdwnrfpoh"}
+    valid = {"space", "esc", "1", "2", "3", "4", "5", *"sdcwnrfpoh"}
     for k in keys:
         if k not in valid and not k.startswith("drop:"):
             raise PhongError(f"--keys: unknown key {k!r}, expected one of {' '.join(sorted(valid))} or drop:PATH")
@@ -397,7 +424,7 @@ def run(args) -> int:
     window = open_window(size, "phong-revisited")
     try:
         viewer = Viewer(window, glfw.get_framebuffer_size(window), args.mesh, args.mode, view, args.samples,
-                        args.normals, args.up)  # fmt: skip
+                        args.normals, args.up, args.geometry)  # fmt: skip
         _install_callbacks(window, viewer)
         for k in keys:
             if not viewer.key(k):

@@ -264,7 +264,8 @@ def test_bench_render_reports_each_mode_and_paired_ratios():
     p = run("bench", "render", "--size", "64x48", "--rounds", "4", "--subdivisions", "2", "--json")
     assert p.returncode == 0, p.stderr
     r = json.loads(p.stdout)
-    assert set(r["modes"]) == {"plain_linear", "linear", "quadratic"} and r["size"] == "64x48"
+    assert set(r["modes"]) == {"plain_linear", "linear", "quadratic", "curved"} and r["size"] == "64x48"
+    assert r["ratio_curved_to_quadratic"] > 0
     assert r["faces"] == 320 and 2 * r["primitives"]["pairs"] + r["primitives"]["triangles"] == 320
     lo, hi = r["ratio_quadratic_to_plain_linear_iqr"]
     assert 0 < lo <= r["ratio_quadratic_to_plain_linear"] <= hi

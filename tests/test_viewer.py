@@ -72,6 +72,9 @@ def headless(renderer):
         a = f.beauty[..., 3:]
         out[mode] = f.beauty[..., :3] * a + np.asarray(BACKGROUND) * (1 - a)
         out[mode + "_normal"] = f.normal
+    f = renderer.render(scene, camera, "quadratic", SIZE, samples=4, geometry="curved")
+    a = f.beauty[..., 3:]
+    out["curved"] = f.beauty[..., :3] * a + np.asarray(BACKGROUND) * (1 - a)
     return out
 
 
@@ -94,6 +97,16 @@ def test_mode_keys(display, tmp_path, headless, keys, start, mode):
     assert mad(shot, headless[mode]) < 0.01
     other = "linear" if mode == "quadratic" else "quadratic"
     assert mad(shot, headless[other]) > mad(shot, headless[mode])
+
+
+def test_c_toggles_the_curved_geometry(display, tmp_path, headless):
+    """c: the headless --geometry curved render; c c: back to the facets."""
+    shot, p = view(display, tmp_path, "--mode", "quadratic", "--keys", "c", name="a.png")
+    assert "geometry: curved" in p.stdout
+    assert mad(shot, headless["curved"]) < 0.01
+    assert mad(shot, headless["quadratic"]) > 2 * mad(shot, headless["curved"])
+    back, _ = view(display, tmp_path, "--mode", "quadratic", "--keys", "c c", name="b.png")
+    assert mad(back, headless["quadratic"]) < 0.01
 
 
 def test_split_view_is_linear_left_and_quadratic_right(display, tmp_path, headless):

@@ -66,18 +66,20 @@ def run(args) -> int:
     ctx = renderer.ctx
     fbo = ctx.framebuffer(color_attachments=[ctx.renderbuffer(size, 4)], depth_attachment=ctx.depth_renderbuffer(size))
     modes = {"plain_linear": ("plain", "linear"), "linear": ("phong", "linear"), "quadratic": ("phong", "quadratic")}
+    if ctx.version_code >= 400:  # curved: quadratic on the tessellated edge cubics (issue 14), same scene
+        modes["curved"] = ("phong", "quadratic", "curved")
 
-    def frame_ms(pipeline, mode):
+    def frame_ms(pipeline, mode, geometry="flat"):
         fbo.use()
         ctx.finish()
         t0 = time.perf_counter()
         fbo.clear(0, 0, 0, 0, depth=1.0)
-        renderer.draw(scene, camera, mode, rig, pipeline)
+        renderer.draw(scene, camera, mode, rig, pipeline, geometry=geometry)
         ctx.finish()
         return (time.perf_counter() - t0) * 1000
 
-    for pipeline, mode in modes.values():  # warm: compile every variant first
-        frame_ms(pipeline, mode)
+    for variant in modes.values():  # warm: compile every variant first
+        frame_ms(*variant)
     # One frame per mode per round, the order rotating, so that the machine's drifts (this
     # is a shared machine) fall on every mode alike.
     samples = {name: [] for name in modes}
@@ -86,7 +88,8 @@ def run(args) -> int:
     gc.disable()  # no collector pauses inside a frame
     try:
         for r in range(args.rounds):
-            for name in names[r % 3 :] + names[: r % 3]:
+            k = r % len(names)
+            for name in names[k:] + names[:k]:
                 samples[name].append(frame_ms(*modes[name]))
     finally:
         gc.enable()
@@ -107,6 +110,8 @@ def run(args) -> int:
         "ratio_quadratic_to_linear": q_linear[0],
         "ratio_of_medians_quadratic_to_plain_linear": medians["quadratic"] / medians["plain_linear"],
     }
+    if "curved" in samples:
+        result["ratio_curved_to_quadratic"] = paired_ratio(samples["curved"], samples["quadratic"])[0]
     if args.json:
         print(json.dumps(result, indent=2))
     else:
@@ -122,6 +127,8 @@ def run(args) -> int:
             f"{result['ratio_of_medians_quadratic_to_plain_linear']:.3f})"
         )
         print(f"  quadratic / linear (same pipeline): {result['ratio_quadratic_to_linear']:.3f}")
+        if "ratio_curved_to_quadratic" in result:
+            print(f"  curved / quadratic (the tessellated edge cubics): {result['ratio_curved_to_quadratic']:.3f}")
     return 0
 
 

@@ -40,6 +40,7 @@ def add_parser(sub) -> None:
         "algorithm on the CPU: scan conversion with forward differences along edges and spans; --samples 1, 4, 9 "
         "or 16 by supersampling)",
     )
+    add_geometry_argument(p)
     p.add_argument("--zoom", type=positive, default=1.0, help="magnification of the automatic framing (default 1)")
     add_normals_arguments(p)
     p.add_argument(
@@ -76,6 +77,18 @@ def add_parser(sub) -> None:
     p.add_argument("--background", metavar="R,G,B,A", help="background colour (default 0,0,0,0: transparent)")
     p.add_argument("--exposure", type=float, help=f"multiplier before display encoding (default {rig.exposure:g})")
     p.set_defaults(run=run)
+
+
+def add_geometry_argument(p) -> None:
+    """``--geometry``, shared by ``render`` and ``view``."""
+    p.add_argument(
+        "--geometry",
+        choices=("flat", "curved"),
+        default="flat",
+        help="flat (default: the mesh's facets, as the paper leaves them) or curved (each face tessellated into the "
+        "patch of its edge cubics, through the corners perpendicular to their normals; OpenGL 4 tessellation; "
+        "modes linear, quadratic and pn)",
+    )
 
 
 def add_view_arguments(p) -> None:
@@ -197,13 +210,17 @@ def run(args) -> int:
     check_outputs([args.mesh], [("output image", out)])
     rig = rig_from_args(args)
     scanline = getattr(args, "renderer", "gpu") == "scanline"
+    geometry_kind = getattr(args, "geometry", "flat")
     if scanline:
         from app.scanline.renderer import ScanlineRenderer, check_options
 
+        if geometry_kind != "flat":
+            raise PhongError("--geometry curved: the scanline renderer draws the flat facets; use --renderer gpu")
         check_options(args.mode, args.occluded)
         renderer = ScanlineRenderer()
     else:
         renderer = Renderer(occluded=args.occluded)
+        renderer.check_geometry(geometry_kind, args.mode)
     renderer.check_target(size, args.samples, (args.aov,))
     mesh = load_mesh_reporting(args.mesh)
     normals, signs = mesh_normals(mesh, args.normals, args.weights, args.crease, args.sharp_corners)
@@ -221,9 +238,10 @@ def run(args) -> int:
     camera = orbit(geometry.centre, geometry.radius, az, el, size[0] / size[1], zoom=args.zoom, up=args.up,
                    projection=getattr(args, "projection", "perspective"))  # fmt: skip
     scene = geometry if scanline else renderer.scene(geometry)
-    frame = renderer.render(scene, camera, args.mode, size, rig, samples=args.samples, aovs=(args.aov,))
+    extra = {} if scanline else {"geometry": geometry_kind}
+    frame = renderer.render(scene, camera, args.mode, size, rig, samples=args.samples, aovs=(args.aov,), **extra)
     image = getattr(frame, args.aov)
     write_image(out, image)
-    which = " (scanline)" if scanline else ""
+    which = " (scanline)" if scanline else (" (curved geometry)" if geometry_kind == "curved" else "")
     print(f"{out}: {args.aov}, {args.mode}{which}, {size[0]}x{size[1]}, {mesh.n_faces} faces")
     return 0
