@@ -1,4 +1,4 @@
-"""Figures with matplotlib: the labelled 2x2 plate grids and figure 4."""
+"""Figures with matplotlib: the labelled plate grids and figure 4."""
 
 from __future__ import annotations
 
@@ -29,12 +29,31 @@ def _save(fig, path: Path) -> None:
         fig.savefig(tmp, facecolor=fig.get_facecolor())
 
 
+def _grid_axes(plt, n: int, w: int, h: int):
+    """(figure, n axes) in rows of at most three panels (a 2x2 grid for four), each row
+    centred: five panels are three above two."""
+    if n == 4:
+        fig, axes = plt.subplots(2, 2, figsize=(2 * w / 100, 2 * h / 100 + 0.8), dpi=100, facecolor=BACKGROUND)
+        return fig, list(axes.ravel())
+    cols = min(n, 3)
+    rows = -(-n // cols)
+    fig = plt.figure(figsize=(cols * w / 100, rows * h / 100 + 0.4 + 0.4 * rows), dpi=100, facecolor=BACKGROUND)
+    grid = fig.add_gridspec(rows, 2 * cols)
+    axes = []
+    for r in range(rows):
+        in_row = min(cols, n - r * cols)
+        start = cols - in_row  # half-panel columns to the left of a short row
+        axes += [fig.add_subplot(grid[r, start + 2 * c : start + 2 * c + 2]) for c in range(in_row)]
+    return fig, axes
+
+
 def plate_grid(path: Path, title: str, panels: list[tuple[str, np.ndarray]]) -> None:
-    """A 2x2 grid of (label, RGBA image) panels over a dark background."""
+    """A grid of (label, RGBA image) panels over a dark background: 2x2 for four panels,
+    otherwise rows of three, the last row centred."""
     plt = _pyplot()
     h, w = panels[0][1].shape[:2]
-    fig, axes = plt.subplots(2, 2, figsize=(2 * w / 100, 2 * h / 100 + 0.8), dpi=100, facecolor=BACKGROUND)
-    for ax, (label, image) in zip(axes.ravel(), panels, strict=True):
+    fig, axes = _grid_axes(plt, len(panels), w, h)
+    for ax, (label, image) in zip(axes, panels, strict=True):
         ax.set_facecolor(BACKGROUND)
         ax.imshow(np.clip(image, 0, 1), interpolation="nearest")
         ax.set_title(label, color=TEXT, fontsize=12)

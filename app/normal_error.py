@@ -141,3 +141,115 @@ def markdown(rows: list[Row], factors: dict[str, float]) -> str:
     for name, f in factors.items():
         lines.append(f"| {name} | {'> 64' if not np.isfinite(f) else f'{f:.1f}x'} |")
     return "\n".join(lines) + "\n"
+
+
+# --------------------------------------------------------------------------- geometry
+#: the two surfaces a renderer can draw through a mesh's corners (issue 14)
+GEOMETRIES = ("flat", "curved")
+
+
+@dataclass
+class GeometryRow:
+    surface: str
+    faces: str  # "tri" or "quad"
+    segments: int  # cells along u
+    geometry: str  # flat: the planar facets; curved: the edge cubics' patches (app/curved.py)
+    normals: str  # exact, engine (flat does not depend on them)
+    mean_dist: float
+    max_dist: float
+
+    COLUMNS = ("surface", "faces", "segments", "geometry", "normals", "mean_dist", "max_dist")
+
+    def as_tuple(self):
+        return (self.surface, self.faces, self.segments, self.geometry, self.normals, self.mean_dist, self.max_dist)
+
+
+def surface_distance(surface: Surface, points: np.ndarray, uv: np.ndarray, iterations: int = 20) -> np.ndarray:
+    """(...,) distance from points (..., 3) to the surface: Gauss-Newton on |S(u, v) - x|^2
+    from the parameters uv (..., 2) (the point's face parameters mapped to the surface's,
+    near the foot), with central differences for S's derivatives; it converges linearly, at
+    a rate of about the distance times the surface's curvature. The domain is not
+    clamped: every surface of :mod:`app.surfaces` continues smoothly past its edges."""
+    uv = np.array(uv, dtype=np.float64)
+    h = 1e-6
+    for _ in range(iterations):
+        s = surface.evaluate(uv[..., 0], uv[..., 1])[0]
+        su = (surface.evaluate(uv[..., 0] + h, uv[..., 1])[0] - surface.evaluate(uv[..., 0] - h, uv[..., 1])[0]) / (
+            2 * h
+        )
+        sv = (surface.evaluate(uv[..., 0], uv[..., 1] + h)[0] - surface.evaluate(uv[..., 0], uv[..., 1] - h)[0]) / (
+            2 * h
+        )
+        r = s - points
+        a, b, c = (np.einsum("...i,...i->...", x, y) for x, y in ((su, su), (su, sv), (sv, sv)))
+        gu, gv = np.einsum("...i,...i->...", su, r), np.einsum("...i,...i->...", sv, r)
+        det = a * c - b * b
+        ok = np.abs(det) > 1e-300
+        du = np.divide(-(c * gu - b * gv), det, out=np.zeros_like(det), where=ok)
+        dv = np.divide(-(a * gv - b * gu), det, out=np.zeros_like(det), where=ok)
+        uv[..., 0] += du
+        uv[..., 1] += dv
+    return np.linalg.norm(surface.evaluate(uv[..., 0], uv[..., 1])[0] - points, axis=-1)
+
+
+def geometric_errors(surface: Surface, resolution: int, triangles: bool, geometry: str, source: str) -> np.ndarray:
+    """(F * S,) distance from the mesh's surface (flat facets or the curved patches) to the
+    exact surface at the lattice of :func:`angular_errors`."""
+    from app.curved import flat_quad_point, flat_triangle_point, quad_point, triangle_point
+
+    nu, nv = resolution * surface.cells_per_unit[0], resolution * surface.cells_per_unit[1]
+    sampled = tessellate(surface, nu, nv, triangles=triangles)
+    mesh = sampled.mesh
+    k = 3 if triangles else 4
+    corners = np.arange(mesh.n_corners).reshape(-1, k)
+    n = corner_normals(sampled, source)[corners]
+    p = mesh.vertices[mesh.corner_vertices][corners]
+    par = unwrap_params(sampled)[corners]
+    if triangles:
+        lattice = triangle_lattice(LATTICE)
+        got = triangle_point(lattice, p, n) if geometry == "curved" else flat_triangle_point(lattice, p)
+        uv = np.einsum("sk,fkd->fsd", lattice, par)
+    else:
+        lattice = square_lattice(LATTICE)
+        got = quad_point(lattice, p, n) if geometry == "curved" else flat_quad_point(lattice, p)
+        u, v = lattice[:, :1], lattice[:, 1:]
+        w = np.concatenate([(1 - u) * (1 - v), u * (1 - v), u * v, (1 - u) * v], axis=1)
+        uv = np.einsum("sk,fkd->fsd", w, par)
+    return surface_distance(surface, got, uv).ravel()
+
+
+def geometry_table(surfaces=None, resolutions=RESOLUTIONS, progress=None) -> list[GeometryRow]:
+    """Every (surface, faces, resolution, geometry, normals) combination."""
+    rows = []
+    for surface in surfaces or all_surfaces():
+        for triangles in (True, False):
+            for source in ("exact", "engine"):
+                for res in resolutions:
+                    for geometry in GEOMETRIES:
+                        d = geometric_errors(surface, res, triangles, geometry, source)
+                        rows.append(GeometryRow(surface.name, "tri" if triangles else "quad",
+                                                res * surface.cells_per_unit[0], geometry, source,
+                                                float(d.mean()), float(d.max())))  # fmt: skip
+        if progress is not None:
+            progress.update(1)
+    return rows
+
+
+def geometry_markdown(rows: list[GeometryRow]) -> str:
+    """The geometric error as markdown: mean (max) distance to the exact surface."""
+    lines = ["# Geometric error of the flat and the curved surface", ""]
+    lines.append(
+        "Distance from the mesh's surface to the exact surface, mean (max) over the same lattice, in the "
+        "surfaces' units (the sphere's radius is 1): flat, the planar facets (a quad as the renderer's two "
+        "triangles 0 1 3 and 1 2 3); curved, `--geometry curved`'s patches of the edge cubics (app/curved.py), "
+        "through the corners perpendicular to their normals (exact or the engine's)."
+    )
+    lines.append("")
+    lines.append("| surface | faces | segments | normals | flat | curved |")
+    lines.append("|---|---|---:|---|---:|---:|")
+    index = {(r.surface, r.faces, r.segments, r.normals, r.geometry): r for r in rows}
+    keys = list(dict.fromkeys((r.surface, r.faces, r.segments, r.normals) for r in rows))
+    for key in keys:
+        cells = [f"{index[(*key, g)].mean_dist:.2e} ({index[(*key, g)].max_dist:.2e})" for g in GEOMETRIES]
+        lines.append(f"| {key[0]} | {key[1]} | {key[2]} | {key[3]} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"

@@ -3,10 +3,12 @@
 Everything is generated: the models (:mod:`app.models`), the renders (:mod:`app.render`),
 the table (:mod:`app.normal_error`). Writes, into the output folder:
 
-* ``plate_a.png``, ``plate_b.png``: labelled 2x2 grids (flat, linear, quadratic, dense
-  reference shaded linearly), and each panel alone, ``plate_a_flat.png`` etc., RGBA;
-* ``fig4.png``; ``normal_error.csv`` and ``normal_error.md``;
-* ``plates.json``: the RMSE of the linear and quadratic panels against the dense one;
+* ``plate_a.png``, ``plate_b.png``: labelled grids of five panels (flat, linear, quadratic,
+  quadratic on the curved geometry of issue 14, dense reference shaded linearly), and each
+  panel alone, ``plate_a_flat.png`` etc., RGBA;
+* ``fig4.png``; ``normal_error.csv``, ``geometry_error.csv`` and ``normal_error.md``;
+* ``plates.json``: the RMSE of the panels against the dense one, and each panel's silhouette
+  mismatch (pixels covered by it or by the dense panel but not both, over the dense panel's);
 * ``scanline.png`` and ``plates.json``'s ``scanline``: the paper's scan converter against
   the GPU adaptation, and its dependence on the camera's roll (app/scanline/plate.py).
 """
@@ -22,18 +24,21 @@ from pathlib import Path
 
 import numpy as np
 
-PANELS = (
-    ("flat", "flat", "coarse"),
-    ("linear", "linear", "coarse"),
-    ("quadratic", "quadratic", "coarse"),
-    ("dense", "linear", "dense"),
+PANELS = (  # (panel, mode, model, geometry)
+    ("flat", "flat", "coarse", "flat"),
+    ("linear", "linear", "coarse", "flat"),
+    ("quadratic", "quadratic", "coarse", "flat"),
+    ("curved", "quadratic", "coarse", "curved"),
+    ("dense", "linear", "dense", "flat"),
 )
 LABELS = {
     "flat": "flat",
     "linear": "linear interpolation (Phong)",
     "quadratic": "quadratic interpolation",
+    "curved": "quadratic + curved geometry",
     "dense": "dense reference, linear",
 }
+PANELS_MATCHED = ("flat", "linear", "quadratic", "curved")  # silhouette mismatch against the dense panel
 TITLES = {
     "plate_a": "Plate A: the zigzag profile, rotation-swept",
     "plate_b": "Plate B: an S-shaped profile, rotation-swept",
@@ -59,9 +64,16 @@ def rmse(a, b, mask) -> float:
     return float(np.sqrt(np.mean(d * d)))
 
 
+def silhouette_mismatch(frame, reference) -> float:
+    """Pixels covered (coverage over one half) by one frame or the other but not both, over
+    the reference's covered pixels."""
+    a, b = frame.coverage > 0.5, reference.coverage > 0.5
+    return float((a ^ b).sum() / max(b.sum(), 1))
+
+
 def render_panels(renderer, coarse, dense, size=SIZE) -> dict:
-    """The four panels of a plate, {panel: Frame}: one camera (framing the coarse model)
-    and the default lights for all."""
+    """The panels of a plate, {panel: Frame}: one camera (framing the coarse model) and the
+    default lights for all."""
     from app.render.camera import orbit
     from app.render.geometry import shading_geometry
 
@@ -72,8 +84,8 @@ def render_panels(renderer, coarse, dense, size=SIZE) -> dict:
     g = scenes["coarse"].geometry
     camera = orbit(g.centre, g.radius, *VIEW, size[0] / size[1])
     frames = {
-        panel: renderer.render(scenes[which], camera, mode, size, samples=SAMPLES, aovs=("beauty",))
-        for panel, mode, which in PANELS
+        panel: renderer.render(scenes[which], camera, mode, size, samples=SAMPLES, aovs=("beauty",), geometry=geometry)
+        for panel, mode, which, geometry in PANELS
     }
     for s in scenes.values():
         s.release()
@@ -81,28 +93,39 @@ def render_panels(renderer, coarse, dense, size=SIZE) -> dict:
 
 
 def render_plate(renderer, name: str, coarse, dense, size, out: Path) -> dict:
-    """Render the four panels of one plate, write them and the grid; the RMSE summary."""
+    """Render the panels of one plate, write them and the grid; the RMSE and silhouette summary."""
     from app.figures import plate_grid
     from app.render.images import write_image
 
     frames = render_panels(renderer, coarse, dense, size)
     for panel, frame in frames.items():
         write_image(out / f"{name}_{panel}.png", frame.beauty)
-    plate_grid(out / f"{name}.png", TITLES[name], [(LABELS[p], frames[p].beauty) for p, _, _ in PANELS])
+    plate_grid(out / f"{name}.png", TITLES[name], [(LABELS[p], frames[p].beauty) for p, *_ in PANELS])
     mask = (frames["linear"].coverage == 1) & (frames["quadratic"].coverage == 1) & (frames["dense"].coverage == 1)
-    return {
-        "rmse_linear": rmse(frames["linear"].beauty, frames["dense"].beauty, mask),
-        "rmse_quadratic": rmse(frames["quadratic"].beauty, frames["dense"].beauty, mask),
-        "rmse_flat": rmse(frames["flat"].beauty, frames["dense"].beauty, mask),
+    # the curved panel covers other pixels: its RMSE over the pixels it and the dense one cover
+    curved_mask = (frames["curved"].coverage == 1) & (frames["dense"].coverage == 1)
+    dense_beauty = frames["dense"].beauty
+    summary = {
+        "rmse_linear": rmse(frames["linear"].beauty, dense_beauty, mask),
+        "rmse_quadratic": rmse(frames["quadratic"].beauty, dense_beauty, mask),
+        "rmse_flat": rmse(frames["flat"].beauty, dense_beauty, mask),
         "pixels": int(mask.sum()),
         "coarse_faces": coarse.mesh.n_faces,
         "dense_faces": dense.mesh.n_faces,
+        "rmse_curved": rmse(frames["curved"].beauty, dense_beauty, curved_mask),
+        "rmse_quadratic_on_curved_pixels": rmse(
+            frames["quadratic"].beauty, dense_beauty, curved_mask & (frames["quadratic"].coverage == 1)
+        ),
+        "pixels_curved": int(curved_mask.sum()),
     }
+    for panel in PANELS_MATCHED:
+        summary[f"silhouette_mismatch_{panel}"] = silhouette_mismatch(frames[panel], frames["dense"])
+    return summary
 
 
-def write_table(out: Path, rows, factors) -> None:
+def write_table(out: Path, rows, factors, geometry_rows=()) -> None:
     from app.meshio.atomic import atomic_output
-    from app.normal_error import Row, markdown
+    from app.normal_error import GeometryRow, Row, geometry_markdown, markdown
 
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
@@ -111,8 +134,18 @@ def write_table(out: Path, rows, factors) -> None:
         w.writerow([*r.as_tuple()[:5], f"{r.mean_deg:.4f}", f"{r.max_deg:.4f}"])
     with atomic_output(out / "normal_error.csv", "w") as fh:
         fh.write(buf.getvalue())
+    text = markdown(rows, factors)
+    if geometry_rows:
+        buf = io.StringIO()
+        w = csv.writer(buf, lineterminator="\n")
+        w.writerow(GeometryRow.COLUMNS)
+        for r in geometry_rows:
+            w.writerow([*r.as_tuple()[:5], f"{r.mean_dist:.6f}", f"{r.max_dist:.6f}"])
+        with atomic_output(out / "geometry_error.csv", "w") as fh:
+            fh.write(buf.getvalue())
+        text += "\n" + geometry_markdown(geometry_rows)
     with atomic_output(out / "normal_error.md", "w") as fh:
-        fh.write(markdown(rows, factors))
+        fh.write(text)
 
 
 def run(args) -> int:
@@ -121,7 +154,7 @@ def run(args) -> int:
     from app.figures import figure4
     from app.meshio.atomic import atomic_output, make_output_folder
     from app.models import plate_a, plate_b
-    from app.normal_error import error_table, finer_factor, markdown
+    from app.normal_error import error_table, finer_factor, geometry_table, markdown
     from app.render.command import parse_size
     from app.render.renderer import Renderer
     from app.surfaces import all_surfaces
@@ -131,7 +164,7 @@ def run(args) -> int:
     out = Path(args.output)
     make_output_folder(out, "plates folder")
     surfaces = all_surfaces()
-    bar = tqdm(total=4 + 4 * len(surfaces) + 1 + 3 * 2 * 3, unit="step", file=sys.stderr, disable=None, desc="plates")
+    bar = tqdm(total=4 + 5 * len(surfaces) + 1 + 3 * 2 * 3, unit="step", file=sys.stderr, disable=None, desc="plates")
     renderer = Renderer()
     summary = {}
     for name, build in (("plate_a", plate_a), ("plate_b", plate_b)):
@@ -151,7 +184,8 @@ def run(args) -> int:
     bar.update(1)
     rows = error_table(surfaces, progress=bar)
     factors = {s.name: finer_factor(s) for s in surfaces}
-    write_table(out, rows, factors)
+    geometry_rows = geometry_table(surfaces, progress=bar)
+    write_table(out, rows, factors, geometry_rows)
     summary["finer_linear_mesh_needed"] = {k: (v if np.isfinite(v) else None) for k, v in factors.items()}
     # (no timings in the file: the committed screenshots/ are exactly what the command writes)
     with atomic_output(out / "plates.json", "w") as fh:
@@ -162,6 +196,9 @@ def run(args) -> int:
         s = summary[name]
         print(f"{name}: RMSE against the dense reference: linear {s['rmse_linear']:.4f}, "
               f"quadratic {s['rmse_quadratic']:.4f} (flat {s['rmse_flat']:.4f}) over {s['pixels']} pixels")  # fmt: skip
+        print(f"{name}: quadratic + curved geometry: RMSE {s['rmse_curved']:.4f} over {s['pixels_curved']} pixels; "
+              "silhouette mismatch against the dense panel: "
+              + ", ".join(f"{p} {s[f'silhouette_mismatch_{p}']:.4f}" for p in PANELS_MATCHED))  # fmt: skip
     print(markdown([r for r in rows if r.faces == "quad" and r.normals == "exact"], factors))
     written = sorted(p.name for p in out.iterdir() if p.suffix in (".png", ".csv", ".md", ".json"))
     print(f"wrote {len(written)} files to {out}/: {', '.join(written)} in {time.perf_counter() - t0:.1f} s")

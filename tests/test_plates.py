@@ -46,6 +46,28 @@ def test_the_cosine_field_sampled_at_peaks_and_troughs_is_flat_for_linear():
     np.testing.assert_allclose(s.normals, [[0, 1, 0]] * len(s.normals), atol=1e-12)
 
 
+def test_surface_distance_on_the_sphere_is_the_distance_to_the_unit_sphere():
+    rng = np.random.default_rng(5)
+    x = rng.normal(size=(200, 3)) * 0.3 + [0.0, 0.0, 1.0]
+    guess = np.stack([np.arccos(np.clip(x[:, 1] / np.linalg.norm(x, axis=1), -1, 1)) + 0.05,
+                      np.arctan2(x[:, 2], x[:, 0]) - 0.05], axis=1)  # fmt: skip
+    got = normal_error.surface_distance(sphere(), x, guess)
+    # Gauss-Newton converges linearly, at a rate of about the distance times the curvature:
+    # to 1e-5 here, for points up to half a radius off, where the table's are under 0.5e-1
+    np.testing.assert_allclose(got, np.abs(np.linalg.norm(x, axis=1) - 1), atol=1e-5)
+
+
+@pytest.mark.parametrize("triangles", [True, False])
+def test_the_curved_surface_is_closer_to_the_smooth_one_than_the_facets(triangles):
+    """With exact normals at the table's second resolution, on every surface: the curved
+    patches' mean distance under half the facets'; on the sphere, the curved distance is
+    | |p| - 1 | of the CPU patches."""
+    for surface in all_surfaces():
+        flat = normal_error.geometric_errors(surface, 2, triangles, "flat", "exact").mean()
+        curved = normal_error.geometric_errors(surface, 2, triangles, "curved", "exact").mean()
+        assert curved < 0.5 * flat, (surface.name, curved, flat)
+
+
 @pytest.fixture(scope="module")
 def plates_run(tmp_path_factory):
     out = tmp_path_factory.mktemp("plates")
@@ -59,7 +81,7 @@ def test_plates_command_writes_every_file(plates_run):
     out, stdout = plates_run
     for plate in ("plate_a", "plate_b"):
         assert (out / f"{plate}.png").exists()
-        for panel in ("flat", "linear", "quadratic", "dense"):
+        for panel in ("flat", "linear", "quadratic", "curved", "dense"):
             assert (out / f"{plate}_{panel}.png").exists()
     assert (out / "fig4.png").exists() and (out / "normal_error.md").exists()
     with open(out / "normal_error.csv") as fh:
@@ -68,6 +90,26 @@ def test_plates_command_writes_every_file(plates_run):
     assert {r["method"] for r in rows} == {"linear", "quadratic", "pn"}
     assert {r["normals"] for r in rows} == {"exact", "engine"}
     assert "RMSE against the dense reference" in stdout
+    with open(out / "geometry_error.csv") as fh:
+        rows = list(csv.DictReader(fh))
+    assert set(normal_error.GeometryRow.COLUMNS) <= set(rows[0]) and {r["geometry"] for r in rows} == {"flat", "curved"}
+    assert "# Geometric error of the flat and the curved surface" in (out / "normal_error.md").read_text()
+
+
+def test_the_curved_panels_follow_the_dense_silhouette_and_shading(plates_run):
+    """Issue 14: the curved geometry's outline is far closer to the dense reference's than
+    the facets' (at the committed 480 px, 0.32 of flat on Plate A, 0.15 on Plate B), and its
+    shading no worse than the quadratic panel's. The three flat-geometry panels share one
+    outline."""
+    out, _ = plates_run
+    summary = json.loads((out / "plates.json").read_text())
+    for plate in ("plate_a", "plate_b"):
+        s = summary[plate]
+        flat = s["silhouette_mismatch_flat"]
+        assert flat > 0.01 and s["silhouette_mismatch_linear"] == s["silhouette_mismatch_quadratic"] == flat
+        assert s["silhouette_mismatch_curved"] < 0.5 * flat, (plate, s)
+        assert s["rmse_curved"] <= s["rmse_quadratic"], (plate, s)
+        assert s["pixels_curved"] > s["pixels"]
 
 
 def test_quadratic_panels_are_closer_to_the_dense_reference(plates_run):
