@@ -25,7 +25,7 @@ def make_renderer():
 
 
 def render(renderer, mesh: PolygonMesh, normals, mode, size=(256, 256), view=(0.0, 0.0), samples=1, face_sign=None,
-           rig=None, pairs=True, pipeline="phong"):  # fmt: skip
+           rig=None, pairs=True, pipeline=None):  # fmt: skip
     geometry = shading_geometry(mesh, np.asarray(normals, dtype=float), face_sign, pairs=pairs)
     camera = orbit(geometry.centre, geometry.radius, view[0], view[1], size[0] / size[1])
     scene = renderer.scene(geometry)

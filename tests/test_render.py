@@ -87,8 +87,8 @@ def bumpy_sphere_with_a_crease():
 @pytest.mark.parametrize("mode", ["flat", "gouraud", "linear", "quadratic"])
 def test_triangle_pairs_draw_the_same_image_as_single_triangles(renderer, mode):
     mesh, n = bumpy_sphere_with_a_crease()
-    paired = render(renderer, mesh, n, mode, view=(30, 20))
-    single = render(renderer, mesh, n, mode, view=(30, 20), pairs=False)
+    paired = render(renderer, mesh, n, mode, view=(30, 20), pipeline="phong")
+    single = render(renderer, mesh, n, mode, view=(30, 20), pairs=False, pipeline="phong")
     np.testing.assert_array_equal(paired.coverage, single.coverage)
     m = paired.coverage == 1
     assert m.sum() > 10000
@@ -256,12 +256,16 @@ def test_no_gl_context_says_what_to_install(monkeypatch):
     assert "eglGetDisplay failed" in message and "libegl-mesa0" in message and "libgl1-mesa-dri" in message
 
 
-def test_bench_render_reports_each_mode_and_paired_ratios():
+def test_bench_render_reports_each_mode_and_paired_ratios(tmp_path):
     """A tiny run of the benchmark: every mode timed, ratios from rounds, the sphere drawn
-    as pairs. (The timings themselves are the benchmark's business, not a test's.)"""
+    as pairs by the reference pipeline; a --mesh file measured beside it; the render
+    command's frame against the benchmark's on the first scene. (The timings themselves
+    are the benchmark's business, not a test's.)"""
     import json
 
-    p = run("bench", "render", "--size", "64x48", "--rounds", "4", "--subdivisions", "2", "--json")
+    quads = ROOT / "meshes" / "plate_a_coarse.obj"
+    args = ["--size", "64x48", "--rounds", "4", "--subdivisions", "2", "--mesh", quads, "--json"]
+    p = run("bench", "render", *args)
     assert p.returncode == 0, p.stderr
     r = json.loads(p.stdout)
     assert set(r["modes"]) == {"plain_linear", "linear", "quadratic"} and r["size"] == "64x48"
@@ -269,6 +273,17 @@ def test_bench_render_reports_each_mode_and_paired_ratios():
     lo, hi = r["ratio_quadratic_to_plain_linear_iqr"]
     assert 0 < lo <= r["ratio_quadratic_to_plain_linear"] <= hi
     assert r["rounds"] == 4 and 0.2 < r["coverage"] < 0.8
+    sphere, plate = r["meshes"]
+    assert sphere["file"] == "icosphere:2" and plate["file"] == str(quads)
+    assert sphere["faces"] == 320 and plate["faces"] == 120  # Plate A's coarse model, quads
+    for m in (sphere, plate):
+        assert set(m["ms"]) == {"plain", "linear", "quadratic", "quadratic_gs"}
+        assert m["iqr"][0] <= m["ratio_quadratic_to_plain"] <= m["iqr"][1]
+    assert sphere["ms"]["quadratic"] == r["modes"]["quadratic"]
+    c = r["render_command"]
+    assert c["samples"] == 4 and c["aov"] == "beauty" and c["ms"] > 0 and c["ratio_to_quadratic"] > 0
+    p = run("bench", "render", "--mesh", tmp_path / "missing.obj")
+    assert p.returncode == 2 and "no such file" in p.stderr and "Traceback" not in p.stderr
 
 
 @pytest.mark.parametrize(("scale", "offset"), [(1e100, 0.0), (1e-100, 0.0), (1e-3, 4.5e6), (1.0, -3.1e7)])

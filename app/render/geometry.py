@@ -18,40 +18,101 @@ measured in 1e100 units, and the edge quadratics do not care (b is scale-invaria
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 
 from app.mesh import PolygonMesh
 from app.meshio import fan_triangles
 from app.normals import oriented_faces
-from app.render.pairs import pair_triangles
 
 PAIR_NEXT = np.array([1, 2, 0, 1])  # the corner each pair corner's edge vector points to
 
 
-@dataclass
 class ShadingGeometry:
-    """Attributes
+    """The draw arrays of one mesh, each made when first asked for.
+
+    Attributes
     ----------
     triangles : (3 T, 9) float32, per corner: position, normal, edge vector; each triangle
-        wound to agree with its corner normals
+        wound to agree with its corner normals (the geometry shader pipeline's singles)
     pairs : (4 P, 9) float32, the same for triangle pairs A B C D (triangles A B C and
         C B D)
     quads : (4 Q, 9) float32, the same for quads, wound alike
     plain : (3 N, 6) float32, every face fanned into triangles, wound alike: position,
-        normal (for the baseline pipeline without a geometry shader)
+        normal; the faces that are not quads first (``n_corner_triangles`` of them, the
+        corners pipeline's triangles), then the quads' two triangles each
     centre : (3,), radius : float, the bounding sphere (world space: the mesh's coordinates)
 
     Positions (and edge vectors) are in object space: (world - centre) / scale.
     """
 
-    triangles: np.ndarray
-    pairs: np.ndarray
-    quads: np.ndarray
-    plain: np.ndarray
-    centre: np.ndarray
-    radius: float
+    def __init__(self, p, n, vertex, tri, quads, centre, radius, pairs=True):
+        self._p, self._n, self._vertex = p, n, vertex  # per corner, object space
+        self._tri, self._quad_corners = tri, quads  # (T, 3), (Q, 4) agreeing corner ids
+        self._pairs_wanted = pairs
+        self._cache = {}
+        self.centre, self.radius = centre, radius
+        self.n_corner_triangles = len(tri)
+
+    def _cached(self, key, make):
+        if key not in self._cache:
+            self._cache[key] = make()
+        return self._cache[key]
+
+    def _split(self):
+        """(pairs (P, 4), singles (S, 3)) corner ids: app/render/pairs.py."""
+
+        def make():
+            if self._pairs_wanted:
+                from app.render.pairs import pair_triangles
+
+                return pair_triangles(self._tri, self._vertex, self._n)
+            return np.zeros((0, 4), dtype=self._tri.dtype), self._tri
+
+        return self._cached("split", make)
+
+    @property
+    def triangles(self) -> np.ndarray:
+        return self._cached("triangles", lambda: _primitive_vertices(self._p, self._n, self._split()[1]))
+
+    @property
+    def pairs(self) -> np.ndarray:
+        return self._cached("pairs", lambda: _primitive_vertices(self._p, self._n, self._split()[0], PAIR_NEXT))
+
+    @property
+    def quads(self) -> np.ndarray:
+        return self._cached("quads", lambda: _primitive_vertices(self._p, self._n, self._quad_corners))
+
+    @property
+    def n_quads(self) -> int:
+        return len(self._quad_corners)
+
+    @property
+    def plain(self) -> np.ndarray:
+        def make():
+            q = self._quad_corners
+            fan = np.concatenate([self._tri, q[:, [0, 1, 2]], q[:, [0, 2, 3]]]) if len(q) else self._tri
+            out = np.empty((len(fan), 3, 6), dtype=np.float32)
+            out[..., :3] = self._p[fan]
+            out[..., 3:] = self._n[fan]
+            return out.reshape(-1, 6)
+
+        return self._cached("plain", make)
+
+    def corner_arrays(self, mode: str, linear_below: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+        """The corners pipeline's triangles (every face that is not a quad, fanned), split in
+        two (shaders/phong_corner.vert):
+
+        linear : (3 L, 6) float32 per corner, position and normal, of the triangles drawn
+            with the linear field: all of them in mode "linear"; in a curved mode
+            ("quadratic", "pn") those whose curved field provably stays within
+            ``linear_below`` degrees of the linear one everywhere (:func:`curvature_bound`;
+            the paper's footnote 9: where the two differ too little to see, linear is enough)
+        curved : (3 C, 12) float32 per corner of the others: position, normal and the linear
+            pieces V1, V2 of its triangle's field at this corner (corner 0: b01, b20;
+            corner 1: 0, 0; corner 2: b12, 0), object space
+        """
+        key = ("corners", mode, float(linear_below))
+        return self._cached(key, lambda: _corner_arrays(self._p, self._n, self._tri, mode, linear_below))
 
     @property
     def scale(self) -> float:
@@ -71,6 +132,64 @@ class ShadingGeometry:
         return np.asarray(points, dtype=np.float64) * self.scale + self.centre
 
 
+def edge_bulges(p: np.ndarray, n: np.ndarray, mode: str) -> np.ndarray:
+    """(M, 3, 3) the s^2 coefficients b01, b12, b20 of triangles' edge curves in ``mode``
+    ("quadratic": the paper's; "pn": PN triangles'), from positions and normals (M, 3, 3):
+    shaders/interpolation.glsl's edge_bulge on the host (app/interpolation.py)."""
+    from app.interpolation import edge_quadratic, pn_edge_b
+
+    nxt = [1, 2, 0]
+    d = p[:, nxt] - p
+    if mode == "pn":
+        return pn_edge_b(n, n[:, nxt], d)
+    return edge_quadratic(n, n[:, nxt], d)[1]
+
+
+def curvature_bound(b: np.ndarray, n: np.ndarray) -> np.ndarray:
+    """(M,) an upper bound, in degrees, of the angle between a triangle's curved field
+    sum l_i n_i - sum l_i l_j b_ij and its linear field sum l_i n_i, over the whole
+    triangle; b (M, 3, 3) its edges' b, n (M, 3, 3) its corner normals.
+
+    The curved term is at most max |b_ij| / 3 long (sum_{i<j} l_i l_j <= 1/3); the linear
+    field is at least sqrt(min_ij n_i . n_j) long (|sum l_i n_i|^2 = sum_ij l_i l_j n_i . n_j,
+    a convex combination of the Gram matrix's entries); the angle between v and v + w is at
+    most arcsin(|w| / |v|). Where the normals can cancel (a Gram entry <= 0) or the curved
+    term can reach the linear one's length, the bound is 180."""
+    dev = np.sqrt(np.einsum("mkd,mkd->mk", b, b).max(axis=1)) / 3
+    gram = np.einsum("mid,mjd->mij", n, n).reshape(len(n), -1).min(axis=1)
+    low = np.sqrt(np.maximum(gram, 0.0))
+    ratio = np.divide(dev, low, out=np.full_like(dev, np.inf), where=low > 0)
+    return np.where(ratio < 1, np.degrees(np.arcsin(np.minimum(ratio, 1.0))), 180.0)
+
+
+def _corner_arrays(p, n, tri, mode, linear_below):
+    if mode == "linear":
+        linear = np.empty((len(tri), 3, 6), dtype=np.float32)
+        linear[..., :3], linear[..., 3:] = p[tri], n[tri]
+        return linear.reshape(-1, 6), np.zeros((0, 12), dtype=np.float32)
+    parts = {"linear": [], "curved": []}
+    for lo in range(0, len(tri), CHUNK):  # in chunks: the float64 temporaries stay small
+        t = tri[lo : lo + CHUNK]
+        pt, nt = p[t].astype(np.float64), n[t].astype(np.float64)
+        b = edge_bulges(pt, nt, mode)  # (M, 3 edges, 3)
+        flat = curvature_bound(b, nt) < linear_below if linear_below > 0 else np.zeros(len(t), dtype=bool)
+        lin = np.empty((int(flat.sum()), 3, 6), dtype=np.float32)
+        lin[..., :3], lin[..., 3:] = pt[flat], nt[flat]
+        keep = ~flat
+        cur = np.zeros((int(keep.sum()), 3, 12), dtype=np.float32)
+        cur[..., :3], cur[..., 3:6] = pt[keep], nt[keep]
+        bk = b[keep]
+        cur[:, 0, 6:9], cur[:, 0, 9:] = bk[:, 0], bk[:, 2]  # corner 0: V1 = b01, V2 = b20
+        cur[:, 2, 6:9] = bk[:, 1]  # corner 2: V1 = b12
+        parts["linear"].append(lin.reshape(-1, 6))
+        parts["curved"].append(cur.reshape(-1, 12))
+    cat = lambda xs, w: np.concatenate(xs) if xs else np.zeros((0, w), dtype=np.float32)  # noqa: E731
+    return cat(parts["linear"], 6), cat(parts["curved"], 12)
+
+
+CHUNK = 1 << 18
+
+
 def _primitive_vertices(p: np.ndarray, n: np.ndarray, corners: np.ndarray, next_corner=None) -> np.ndarray:
     """corners (M, k) corner ids of M primitives -> (M k, 9) position, normal, edge vector
     to corner ``next_corner[i]`` of the primitive (default: the next one, cyclically)."""
@@ -80,7 +199,7 @@ def _primitive_vertices(p: np.ndarray, n: np.ndarray, corners: np.ndarray, next_
     out = np.empty((m, k, 9), dtype=np.float32)
     out[..., :3] = pos
     out[..., 3:6] = n[corners]
-    np.subtract(pos[:, nxt], pos, out=out[..., 6:], casting="same_kind")
+    np.subtract(pos[:, nxt], pos, out=out[..., 6:], casting="same_kind")  # float32, as the GPU would
     return out.reshape(-1, 9)
 
 
@@ -122,19 +241,6 @@ def shading_geometry(
     as_triangles = tri[sizes[tri_face] != 4]
     quad_faces = np.flatnonzero(sizes == 4)
     quads = _agreeing(perm[mesh.face_offsets[quad_faces][:, None] + np.arange(4)], p, corner_normal)
-    plain = np.empty((len(tri), 3, 6), dtype=np.float32)
-    plain[..., :3] = p[tri]
-    plain[..., 3:] = corner_normal[tri]
-    plain = plain.reshape(-1, 6)
-    if pairs:
-        paired, as_triangles = pair_triangles(as_triangles, mesh.corner_vertices, corner_normal)
-    else:
-        paired = np.zeros((0, 4), dtype=as_triangles.dtype)
-    return ShadingGeometry(
-        triangles=_primitive_vertices(p, corner_normal, as_triangles),
-        pairs=_primitive_vertices(p, corner_normal, paired, PAIR_NEXT),
-        quads=_primitive_vertices(p, corner_normal, quads),
-        plain=plain,
-        centre=centre,
-        radius=radius,
-    )
+    p32 = p.astype(np.float32)  # what the GPU gets; kept for the arrays made later
+    n32 = np.asarray(corner_normal, dtype=np.float32)
+    return ShadingGeometry(p32, n32, mesh.corner_vertices, as_triangles, quads, centre, radius, pairs)

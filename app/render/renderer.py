@@ -18,7 +18,15 @@ from app.render.geometry import ShadingGeometry
 from app.render.lights import Rig
 from app.render.shaders import program, set_uniforms
 
-PIPELINES = ("phong", "plain")
+PIPELINES = ("phong", "corners", "plain")
+#: The modes the corners pipeline draws without a geometry shader (the others' triangles go
+#: through the geometry shaders there too).
+CORNER_MODES = ("linear", "quadratic", "pn")
+#: Degrees: in the corners pipeline a triangle whose curved field provably stays this close to
+#: its linear field is drawn linear (the paper's footnote 9; ShadingGeometry.corner_arrays).
+LINEAR_BELOW = 0.1
+#: The pipeline draw and render use unless told (chosen by `bench render`; README, Performance).
+DEFAULT_PIPELINE = "corners"
 OCCLUDED = ("field", "linear")  # what a curved mode shows where its field faces away (shaders/phong.frag)
 
 
@@ -40,39 +48,64 @@ class Frame:
 
 
 class Scene:
-    """A mesh's vertex buffers, and a vertex array per program that has drawn it."""
+    """A mesh's vertex buffers (each made when a draw first needs it), and a vertex array
+    per program that has drawn it."""
 
     def __init__(self, renderer: Renderer, geometry: ShadingGeometry):
-        ctx = renderer.ctx
+        self.ctx = renderer.ctx
         self.geometry = geometry
-        self.buffers = {}  # primitive -> vbo
-        for primitive, data in (
-            ("tri", geometry.triangles),
-            ("pair", geometry.pairs),
-            ("quad", geometry.quads),
-            ("plain", geometry.plain),
-        ):
-            if len(data):
-                self.buffers[primitive] = ctx.buffer(data.tobytes())
+        self._buffers = {}  # primitive (or ("curved", mode)) -> vbo, None when empty
         self._vaos = {}
 
-    def vertex_array(self, primitive: str, prog):
+    def buffer(self, key):
+        """The vbo of "tri", "pair", "quad", "plain" or ("curved", mode); None if empty."""
+        if key not in self._buffers:
+            g = self.geometry
+            if isinstance(key, tuple):  # ("linear" or "curved", mode, linear_below)
+                linear, curved = g.corner_arrays(key[1], key[2])
+                data = linear if key[0] == "linear" else curved
+            else:
+                data = getattr(g, PRIMITIVE_ARRAYS[key])
+            self._buffers[key] = self.ctx.buffer(data.tobytes()) if len(data) else None
+        return self._buffers[key]
+
+    @property
+    def buffers(self) -> dict:
+        """The non-empty buffers of the geometry shader and plain pipelines, by primitive."""
+        return {k: b for k in PRIMITIVE_ARRAYS if (b := self.buffer(k)) is not None}
+
+    def vertex_array(self, primitive, prog):
+        """The vertex array of ``primitive`` ("tri", "pair", "quad", "plain", or a corners
+        buffer key ("linear" or "curved", mode, linear_below)) for ``prog``; None if empty."""
         key = (primitive, id(prog))
         if key not in self._vaos:
-            names = ["in_position", "in_normal"]
-            if primitive != "plain":
-                names += ["in_edge"]
-            # attributes a program does not use (flat shading needs no edges) are skipped
-            layout = " ".join("3f" if n in prog else "3x4" for n in names)
-            content = [(self.buffers[primitive], layout, *[n for n in names if n in prog])]
+            if isinstance(primitive, tuple):
+                buf = self.buffer(primitive)
+                if buf is None:
+                    self._vaos[key] = None
+                    return None
+                names = ("in_position", "in_normal", "in_v1", "in_v2")[: 2 if primitive[0] == "linear" else 4]
+                layout = " ".join("3f" if n in prog else "3x4" for n in names)
+                content = [(buf, layout, *[n for n in names if n in prog])]
+            else:
+                names = ["in_position", "in_normal"]
+                if primitive != "plain":
+                    names += ["in_edge"]
+                # attributes a program does not use (flat shading needs no edges) are skipped
+                layout = " ".join("3f" if n in prog else "3x4" for n in names)
+                content = [(self.buffer(primitive), layout, *[n for n in names if n in prog])]
             self._vaos[key] = prog.ctx.vertex_array(prog, content)
         return self._vaos[key]
 
     def release(self):
         for vao in self._vaos.values():
             vao.release()
-        for b in self.buffers.values():
-            b.release()
+        for b in self._buffers.values():
+            if b is not None:
+                b.release()
+
+
+PRIMITIVE_ARRAYS = {"tri": "triangles", "pair": "pairs", "quad": "quads", "plain": "plain"}
 
 
 class Renderer:
@@ -84,10 +117,13 @@ class Renderer:
     formula as it is) or "linear" (the fold remedy of issue 10); see shaders/phong.frag.
     """
 
-    def __init__(self, ctx=None, occluded: str = "field"):
+    def __init__(self, ctx=None, occluded: str = "field", linear_below: float = LINEAR_BELOW):
         if occluded not in OCCLUDED:
             raise PhongError(f"--occluded {occluded!r}: expected one of {', '.join(OCCLUDED)}")
+        if not (np.isfinite(linear_below) and 0 <= linear_below <= 180):
+            raise PhongError(f"--linear-below {linear_below}: expected an angle in degrees between 0 and 180")
         self.occluded = occluded
+        self.linear_below = float(linear_below)
         if ctx is None:
             from app.render.context import gl_context
 
@@ -104,6 +140,11 @@ class Renderer:
             outputs = {f"OUT_{name.upper()}": str(i) for i, name in enumerate(aovs)}
             if primitive == "plain":
                 prog = program(self.ctx, "plain.vert", "plain.frag", defines=outputs)
+            elif primitive == "corner":
+                defines = {"MODE": str(MODES.index(mode)), **outputs}
+                if self.occluded == "linear":
+                    defines["OCCLUDED_LINEAR"] = "1"
+                prog = program(self.ctx, "phong_corner.vert", "phong.frag", defines=defines)
             else:
                 defines = {"MODE": str(MODES.index(mode)), **outputs}
                 if primitive == "quad":
@@ -119,19 +160,31 @@ class Renderer:
 
     # ------------------------------------------------------------------ drawing
     def draw(
-        self, scene: Scene, camera: Camera, mode: str, rig: Rig, pipeline: str = "phong", aovs: tuple[str, ...] = AOVS
+        self,
+        scene: Scene,
+        camera: Camera,
+        mode: str,
+        rig: Rig,
+        pipeline: str | None = None,
+        aovs: tuple[str, ...] = AOVS,
     ) -> None:
         """Draw into the bound framebuffer (depth test on, no culling: both sides are lit),
         writing ``aovs`` to its attachments 0, 1, ... in that order.
 
         pipeline "phong" draws triangles, triangle pairs and quads through the geometry
-        shaders; "plain" draws every face fanned into triangles with the cheapest
-        per-fragment linear Phong (no geometry shader), the baseline of the render benchmark.
+        shaders (the reference the others are tested against); "corners" (the default,
+        DEFAULT_PIPELINE) draws the triangles of the linear and curved modes without one, each
+        corner carrying its triangle's field as linear pieces (shaders/phong_corner.vert),
+        those whose curved field stays within ``linear_below`` degrees of the linear one
+        drawn linear, and the rest as "phong" does; "plain" draws every face fanned into
+        triangles with the cheapest per-fragment linear Phong (no geometry shader), the
+        baseline of the render benchmark.
         """
         import moderngl
 
         if mode not in MODES:
             raise PhongError(f"unknown mode {mode!r}, expected one of {', '.join(MODES)}")
+        pipeline = pipeline or DEFAULT_PIPELINE
         if pipeline not in PIPELINES:
             raise PhongError(f"unknown pipeline {pipeline!r}, expected one of {', '.join(PIPELINES)}")
         ctx = self.ctx
@@ -156,14 +209,23 @@ class Renderer:
             "u_shininess": float(rig.shininess),
             "u_exposure": float(rig.exposure),
         }
-        kinds = ["plain"] if pipeline == "plain" else ["tri", "pair", "quad"]
-        for primitive in kinds:
-            if primitive not in scene.buffers:
+        if pipeline == "plain":
+            draws = [("plain", "plain", mode)]
+        elif pipeline == "corners" and mode in CORNER_MODES:
+            # triangles: those whose curved field stays within linear_below degrees of the
+            # linear one drawn linear, the others curved, both without a geometry shader
+            below = self.linear_below if mode != "linear" else 0.0
+            draws = [("corner", ("linear", mode, below), "linear"), ("corner", ("curved", mode, below), mode)]
+            draws.append(("quad", "quad", mode))
+        else:
+            draws = [(k, k, mode) for k in ("tri", "pair", "quad")]
+        for kind, buffer, draw_mode in draws:
+            if scene.buffer(buffer) is None:
                 continue
-            prog = self.program(primitive, mode, aovs)
+            prog = self.program(kind, draw_mode, aovs)
             set_uniforms(prog, uniforms)
-            vao = scene.vertex_array(primitive, prog)
-            vao.render(moderngl.LINES_ADJACENCY if primitive in ("pair", "quad") else moderngl.TRIANGLES)
+            vao = scene.vertex_array(buffer, prog)
+            vao.render(moderngl.LINES_ADJACENCY if kind in ("pair", "quad") else moderngl.TRIANGLES)
 
     def limits(self) -> dict:
         """What this context can draw into: the largest side, the sample counts it takes."""
@@ -236,7 +298,7 @@ class Renderer:
         size: tuple[int, int],
         rig: Rig | None = None,
         samples: int = 1,
-        pipeline: str = "phong",
+        pipeline: str | None = None,
         aovs: tuple[str, ...] = AOVS,
     ) -> Frame:
         """Render offscreen and read the images of ``aovs`` back (the others are None)."""
@@ -245,7 +307,7 @@ class Renderer:
         resolve = self.render_to(scene, camera, mode, size, rig, samples, pipeline, aovs=aovs)
         return self._read(resolve, size, rig, scene.geometry, aovs)
 
-    def render_to(self, scene, camera, mode, size, rig, samples=1, pipeline="phong", tag="", overlay=None, aovs=AOVS):
+    def render_to(self, scene, camera, mode, size, rig, samples=1, pipeline=None, tag="", overlay=None, aovs=AOVS):
         """Render into the cached offscreen target ``tag`` and resolve it on the GPU; the
         single-sample framebuffer with one attachment per AOV in ``aovs`` (beauty
         premultiplied by coverage; normal; position), in that order.
