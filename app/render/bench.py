@@ -158,6 +158,7 @@ def load_scene_check(path: str) -> None:
 
 def measure(renderer, label, mesh, normals, signs, size, rounds, command_frame=False) -> dict:
     from app.render.camera import orbit
+    from app.render.command import render_image
     from app.render.geometry import shading_geometry
     from app.render.lights import Rig
     from app.render.renderer import DEFAULT_PIPELINE
@@ -185,10 +186,10 @@ def measure(renderer, label, mesh, normals, signs, size, rounds, command_frame=F
         ctx.finish()
         return (time.perf_counter() - t0) * 1000
 
-    def command_ms():
+    def command_ms():  # what `render MESH -o OUT.png` draws and reads back (render_image)
         ctx.finish()
         t0 = time.perf_counter()
-        renderer.render(scene, camera, "quadratic", size, rig, samples=COMMAND_SAMPLES, aovs=aovs)
+        render_image(renderer, scene, camera, "quadratic", size, rig, COMMAND_SAMPLES, "beauty", ".png")
         return (time.perf_counter() - t0) * 1000
 
     timed = {name: (lambda pm=pm: frame_ms(*pm)) for name, pm in modes.items()}

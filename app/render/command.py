@@ -160,6 +160,14 @@ def mesh_normals(mesh, source: str | None, weights=None, crease=None, sharp_corn
     return r.corner_normal, r.face_sign
 
 
+def render_image(renderer, scene, camera, mode, size, rig, samples=4, aov="beauty", suffix=".png"):
+    """The image ``render`` writes: the beauty for a PNG as 8-bit straight RGBA
+    (``Renderer.render_beauty8``), anything else as float32 from ``Renderer.render``."""
+    if aov == "beauty" and suffix.lower() == ".png":
+        return renderer.render_beauty8(scene, camera, mode, size, rig, samples=samples)
+    return getattr(renderer.render(scene, camera, mode, size, rig, samples=samples, aovs=(aov,)), aov)
+
+
 def run(args) -> int:
     from app.meshio import load_mesh_reporting
     from app.meshio.atomic import check_outputs
@@ -192,8 +200,7 @@ def run(args) -> int:
         )
     camera = orbit(geometry.centre, geometry.radius, az, el, size[0] / size[1], zoom=args.zoom, up=args.up)
     scene = renderer.scene(geometry)
-    frame = renderer.render(scene, camera, args.mode, size, rig, samples=args.samples, aovs=(args.aov,))
-    image = getattr(frame, args.aov)
+    image = render_image(renderer, scene, camera, args.mode, size, rig, args.samples, args.aov, out.suffix)
     write_image(out, image)
     print(f"{out}: {args.aov}, {args.mode}, {size[0]}x{size[1]}, {mesh.n_faces} faces")
     return 0

@@ -17,14 +17,16 @@ FORMATS = {".png": "uint8", ".exr": "float", ".tif": "uint16", ".tiff": "uint16"
 
 
 def write_image(path: str | Path, pixels: np.ndarray) -> None:
-    """Write (H, W, C) float pixels in [0, 1] (any range for EXR) by the file's extension."""
+    """Write (H, W, C) float pixels in [0, 1] (any range for EXR) by the file's extension;
+    uint8 pixels (``Renderer.render_beauty8``) go to an 8-bit file as they are."""
     import OpenImageIO as oiio
 
     path = Path(path)
     ext = path.suffix.lower()
     if ext not in FORMATS:
         raise PhongError(f"{path}: unknown image extension {path.suffix!r}, expected one of {', '.join(FORMATS)}")
-    pixels = np.ascontiguousarray(pixels, dtype=np.float32)
+    as_bytes = pixels.dtype == np.uint8 and FORMATS[ext] == "uint8"
+    pixels = np.ascontiguousarray(pixels, dtype=np.uint8 if as_bytes else np.float32)
     h, w, c = pixels.shape
     with atomic_path(path, suffix=ext) as tmp:
         out = oiio.ImageOutput.create(tmp)
@@ -34,7 +36,7 @@ def write_image(path: str | Path, pixels: np.ndarray) -> None:
             spec.attribute("oiio:UnassociatedAlpha", 1)  # our pixels are straight, as PNG stores them
         if not out or not out.open(tmp, spec):
             raise PhongError(f"{path}: cannot write: {oiio.geterror() or 'OpenImageIO refused the file'}")
-        data = np.clip(pixels, 0.0, 1.0) if FORMATS[ext] != "float" else pixels
+        data = np.clip(pixels, 0.0, 1.0) if FORMATS[ext] != "float" and not as_bytes else pixels
         ok = out.write_image(data)
         out.close()
         if not ok:

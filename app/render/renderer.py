@@ -256,31 +256,35 @@ class Renderer:
                 f"read-back; {available / 2**30:.1f} GiB of memory is available: use a smaller size or fewer samples"
             )
 
-    def target(self, size: tuple[int, int], samples: int, tag: str = "", aovs: tuple[str, ...] = AOVS):
+    def target(self, size: tuple[int, int], samples: int, tag: str = "", aovs: tuple[str, ...] = AOVS, formats=None):
         """(framebuffer to draw in, single-sample framebuffer to read, resolve pairs),
         cached per size, sample count and AOVs: one attachment per AOV, in the format it is
         kept in (AOV_FORMATS). With MSAA each attachment is resolved through a pair of
         one-attachment framebuffers, so the blit is unambiguous. A size or sample count the
-        context cannot take is a PhongError (:meth:`check_target`)."""
+        context cannot take is a PhongError (:meth:`check_target`). ``formats``: the
+        format of each AOV's attachment, AOV_FORMATS' unless given (``render_beauty8``)."""
         import moderngl
 
-        key = (size, samples, tag, aovs)
+        formats = tuple(formats or (AOV_FORMATS[a] for a in aovs))
+        key = (size, samples, tag, aovs, formats)
         if key not in self._targets:
             self.check_target(size, samples, aovs)
             try:
-                self._targets[key] = self._new_target(size, samples, aovs)
+                self._targets[key] = self._new_target(size, samples, formats)
             except moderngl.Error as exc:  # GL_OUT_OF_MEMORY and the like
                 w, h = size
                 raise PhongError(f"cannot make a {w}x{h} framebuffer with {samples} samples: {exc}") from None
         return self._targets[key]
 
-    def _new_target(self, size, samples, aovs):
+    def _new_target(self, size, samples, formats):
         ctx = self.ctx
-        textures = [ctx.texture(size, 4, dtype=AOV_FORMATS[a]) for a in aovs]
-        resolve = ctx.framebuffer(color_attachments=textures, depth_attachment=ctx.depth_renderbuffer(size))
+        textures = [ctx.texture(size, 4, dtype=f) for f in formats]
+        # the resolved target needs a depth buffer only where it is drawn in (no MSAA)
+        depth = ctx.depth_renderbuffer(size) if samples == 1 else None
+        resolve = ctx.framebuffer(color_attachments=textures, depth_attachment=depth)
         draw, pairs = resolve, []
         if samples > 1:
-            buffers = [ctx.renderbuffer(size, 4, samples=samples, dtype=AOV_FORMATS[a]) for a in aovs]
+            buffers = [ctx.renderbuffer(size, 4, samples=samples, dtype=f) for f in formats]
             draw = ctx.framebuffer(
                 color_attachments=buffers, depth_attachment=ctx.depth_renderbuffer(size, samples=samples)
             )
@@ -307,12 +311,45 @@ class Renderer:
         resolve = self.render_to(scene, camera, mode, size, rig, samples, pipeline, aovs=aovs)
         return self._read(resolve, size, rig, scene.geometry, aovs)
 
-    def render_to(self, scene, camera, mode, size, rig, samples=1, pipeline=None, tag="", overlay=None, aovs=AOVS):
+    def render_beauty8(
+        self,
+        scene: Scene,
+        camera: Camera,
+        mode: str,
+        size: tuple[int, int],
+        rig: Rig | None = None,
+        samples: int = 1,
+        pipeline: str | None = None,
+    ) -> np.ndarray:
+        """The beauty image as a PNG holds it: (H, W, 4) uint8, sRGB-encoded colour with
+        straight alpha over the background, top row first.
+
+        Drawn into an RGBA8 target (what an 8-bit file keeps; ``render`` keeps half floats),
+        resolved on the GPU, read back into one preallocated array and un-premultiplied and
+        composited in 8-bit rows a few at a time (``unpremultiply8``), so the read-back
+        allocates about two bytes per pixel per channel, not the float path's dozens.
+        Against ``render``'s beauty rounded to 8 bits: within a level where the mesh covers
+        a pixel (that path rounds to half floats first: a few per cent of values, those
+        near a half level, round the other way). On an edge pixel of coverage a: each
+        sample rounds its colour (half a level), the resolve rounds the premultiplied mean
+        (up to a level), which the division by a scales, and both paths round once more:
+        the straight colour within 1 / a + 1.5 levels, and composited, as a viewer sees it,
+        within a (1 / a + 1.5) <= 2.5 levels (tests/test_beauty8.py). PNG keeps 8 bits."""
+        rig = rig or Rig()
+        resolve = self.render_to(scene, camera, mode, size, rig, samples, pipeline, aovs=("beauty",), formats=("f1",))
+        w, h = size
+        raw = np.empty((h, w, 4), dtype=np.uint8)
+        resolve.read_into(raw, components=4, attachment=0, dtype="f1")
+        return unpremultiply8(raw, rig.background)
+
+    def render_to(
+        self, scene, camera, mode, size, rig, samples=1, pipeline=None, tag="", overlay=None, aovs=AOVS, formats=None
+    ):
         """Render into the cached offscreen target ``tag`` and resolve it on the GPU; the
         single-sample framebuffer with one attachment per AOV in ``aovs`` (beauty
         premultiplied by coverage; normal; position), in that order.
         ``overlay(camera)``, if given, draws more (the viewer's lines) before the resolve."""
-        draw, resolve, pairs = self.target(tuple(size), samples, tag, aovs)
+        draw, resolve, pairs = self.target(tuple(size), samples, tag, aovs, formats)
         draw.use()
         draw.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
         if overlay is not None:
@@ -357,6 +394,31 @@ class Renderer:
             with np.errstate(over="ignore"):  # beyond float32 (a mesh in 1e100 units): inf, as float32 says
                 frame.position = world.astype(np.float32)
         return frame
+
+
+def unpremultiply8(raw: np.ndarray, background=(0.0, 0.0, 0.0, 0.0), rows: int = 64) -> np.ndarray:
+    """(H, W, 4) uint8 straight-alpha image, top row first, from ``raw``: (H, W, 4) uint8
+    colour premultiplied by coverage as GL reads it back (bottom row first), composited over
+    ``background`` (straight RGBA in [0, 1]). In float32 ``rows`` rows at a time, so the
+    temporaries stay small; each output value rounded to nearest."""
+    h = raw.shape[0]
+    out = np.empty_like(raw)
+    bg = np.asarray(background, dtype=np.float32)
+    for lo in range(0, h, rows):
+        chunk = raw[lo : lo + rows].astype(np.float32)
+        cover = chunk[..., 3:4] * (1 / 255)
+        behind = bg[3] * (1 - cover)  # how much of the background shows
+        alpha = cover + behind
+        rgb = chunk[..., :3]
+        if bg[3] > 0:
+            rgb += (255 * bg[:3]) * behind
+        np.divide(rgb, alpha, out=rgb, where=alpha > 0)
+        rgb[(alpha <= 0)[..., 0]] = 0
+        chunk[..., 3:4] = alpha * 255
+        np.clip(chunk, 0, 255, out=chunk)
+        np.rint(chunk, out=chunk)
+        out[h - lo - len(chunk) : h - lo] = chunk[::-1]
+    return out
 
 
 def check_aovs(aovs) -> tuple[str, ...]:

@@ -1,0 +1,61 @@
+"""``Renderer.render_beauty8``: the PNG path of ``render`` (an RGBA8 target, read back into
+one array, un-premultiplied in 8 bits) against the float path rounded to 8 bits."""
+
+import numpy as np
+import pytest
+from conftest import REAL_MESHES
+from render_helpers import render
+
+from app.meshio import load_mesh
+from app.normals import compute_normals
+from app.render.camera import orbit
+from app.render.geometry import shading_geometry
+from app.render.lights import Rig
+from app.render.renderer import unpremultiply8
+
+
+@pytest.mark.parametrize("background", [(0.0, 0.0, 0.0, 0.0), (0.2, 0.5, 0.9, 1.0), (1.0, 0.3, 0.0, 0.4)])
+@pytest.mark.parametrize("samples", [1, 4])
+def test_the_8_bit_beauty_is_the_float_beauty_rounded(renderer, samples, background):
+    mesh = load_mesh(REAL_MESHES / "suzanne.obj")
+    r = compute_normals(mesh)
+    rig = Rig(background=background)
+    size = (320, 240)
+    ref = render(renderer, mesh, r.corner_normal, "quadratic", size=size, view=(25, 15), samples=samples,
+                 face_sign=r.face_sign, rig=rig)  # fmt: skip
+    g = shading_geometry(mesh, r.corner_normal, r.face_sign)
+    scene = renderer.scene(g)
+    try:
+        camera = orbit(g.centre, g.radius, 25, 15, size[0] / size[1])
+        got = renderer.render_beauty8(scene, camera, "quadratic", size, rig, samples=samples)
+    finally:
+        scene.release()
+    assert got.dtype == np.uint8 and got.shape == (240, 320, 4)
+    want = np.round(np.clip(ref.beauty, 0, 1) * 255)
+    diff = np.abs(got.astype(float) - want)
+    inside, edge = ref.coverage == 1, (ref.coverage > 0) & (ref.coverage < 1)
+    assert inside.sum() > 10000
+    # the float path rounds to half floats first (a step of 1/8 level near white), then to
+    # 8 bits: the two disagree by a level where a value lies near a half level
+    assert diff[inside].max() <= 1 and (diff[inside] > 0).mean() < 0.1
+    alpha = np.maximum(want[..., 3], 1) / 255
+    if samples > 1:
+        assert edge.sum() > 100
+        # each sample rounds its colour (0.5 level), the resolve rounds the premultiplied
+        # mean (up to 1 level, which dividing by the coverage a scales), the output and the
+        # reference round once more: 1 / a + 1.5 levels
+        assert (diff[edge][:, :3] <= (1 / alpha[edge] + 1.5)[:, None]).all()
+        assert diff[edge][:, 3].max() <= 1
+        shown = np.abs(got[..., :3] * (got[..., 3:] / 255) - want[..., :3] * (want[..., 3:] / 255))  # composited
+        assert shown.max() <= 2.5  # a (1 / a + 1.5) <= 2.5
+    off = ref.coverage == 0
+    np.testing.assert_array_equal(got[off], want[off])  # the background (or transparent black)
+
+
+def test_unpremultiply8_divides_by_coverage_and_flips_rows():
+    raw = np.array([[[100, 50, 0, 128], [0, 0, 0, 0]], [[255, 255, 255, 255], [10, 20, 30, 64]]], dtype=np.uint8)
+    out = unpremultiply8(raw, rows=1)
+    np.testing.assert_array_equal(out[1], [[199, 100, 0, 128], [0, 0, 0, 0]])  # bottom row of GL's first
+    np.testing.assert_array_equal(out[0], [[255, 255, 255, 255], [40, 80, 120, 64]])
+    over = unpremultiply8(raw, (1.0, 0.0, 0.0, 1.0))
+    np.testing.assert_array_equal(over[1], [[227, 50, 0, 255], [255, 0, 0, 255]])
