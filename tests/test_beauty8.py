@@ -54,7 +54,7 @@ def test_the_8_bit_beauty_is_the_float_beauty_rounded(renderer, samples, backgro
 
 def test_unpremultiply8_divides_by_coverage_and_flips_rows():
     raw = np.array([[[100, 50, 0, 128], [0, 0, 0, 0]], [[255, 255, 255, 255], [10, 20, 30, 64]]], dtype=np.uint8)
-    out = unpremultiply8(raw, rows=1)
+    out = unpremultiply8(raw)
     np.testing.assert_array_equal(out[1], [[199, 100, 0, 128], [0, 0, 0, 0]])  # bottom row of GL's first
     np.testing.assert_array_equal(out[0], [[255, 255, 255, 255], [40, 80, 120, 64]])
     over = unpremultiply8(raw, (1.0, 0.0, 0.0, 1.0))

@@ -396,28 +396,27 @@ class Renderer:
         return frame
 
 
-def unpremultiply8(raw: np.ndarray, background=(0.0, 0.0, 0.0, 0.0), rows: int = 64) -> np.ndarray:
+def unpremultiply8(raw: np.ndarray, background=(0.0, 0.0, 0.0, 0.0)) -> np.ndarray:
     """(H, W, 4) uint8 straight-alpha image, top row first, from ``raw``: (H, W, 4) uint8
     colour premultiplied by coverage as GL reads it back (bottom row first), composited over
-    ``background`` (straight RGBA in [0, 1]). In float32 ``rows`` rows at a time, so the
-    temporaries stay small; each output value rounded to nearest."""
-    h = raw.shape[0]
-    out = np.empty_like(raw)
+    ``background`` (straight RGBA in [0, 1]), each value rounded to nearest.
+
+    Only the pixels that need it are touched: a covered pixel (alpha 255) is already
+    straight, an empty one (alpha 0) is transparent black or the background, and only the
+    edge pixels between (a few per cent of a frame) are divided, in float32."""
+    out = raw[::-1].copy()  # top row first; the one image-sized allocation
+    flat = out.reshape(-1, 4)
+    alpha = flat[:, 3]
     bg = np.asarray(background, dtype=np.float32)
-    for lo in range(0, h, rows):
-        chunk = raw[lo : lo + rows].astype(np.float32)
-        cover = chunk[..., 3:4] * (1 / 255)
-        behind = bg[3] * (1 - cover)  # how much of the background shows
-        alpha = cover + behind
-        rgb = chunk[..., :3]
-        if bg[3] > 0:
-            rgb += (255 * bg[:3]) * behind
-        np.divide(rgb, alpha, out=rgb, where=alpha > 0)
-        rgb[(alpha <= 0)[..., 0]] = 0
-        chunk[..., 3:4] = alpha * 255
-        np.clip(chunk, 0, 255, out=chunk)
-        np.rint(chunk, out=chunk)
-        out[h - lo - len(chunk) : h - lo] = chunk[::-1]
+    edge = np.flatnonzero((alpha != 0) & (alpha != 255))
+    px = flat[edge].astype(np.float32) * (1 / 255)  # premultiplied colour, coverage
+    cover = px[:, 3:]
+    behind = bg[3] * (1 - cover)  # how much of the background shows
+    a = cover + behind
+    rgb = (px[:, :3] + bg[:3] * behind) / a
+    flat[edge] = np.rint(np.clip(np.concatenate([rgb, a], axis=1), 0, 1) * 255).astype(np.uint8)
+    if bg[3] > 0:
+        flat[alpha == 0] = np.rint(np.clip(bg, 0, 1) * 255).astype(np.uint8)
     return out
 
 
