@@ -114,6 +114,17 @@ class ShadingGeometry:
         key = ("corners", mode, float(linear_below))
         return self._cached(key, lambda: _corner_arrays(self._p, self._n, self._tri, mode, linear_below))
 
+    def quad_corner_arrays(self, mode: str) -> np.ndarray:
+        """(4 Q, 35) float32 per quad corner for the corners pipeline's quads
+        (shaders/phong_quad_corner.vert; drawn through QUAD_TRIANGLES): position, its place
+        in the quad's plane (2), the plane positions of corners 1, 2 (4) and 3 (2), the
+        four corner normals (12) and, in a curved mode, the b of edges 01, 32, 03, 12 (12;
+        zero otherwise): what phong_quad.geom forms per quad, in float64 here."""
+        curved = mode if mode in ("quadratic", "pn") else None
+        return self._cached(
+            ("quad corners", curved), lambda: _quad_corner_arrays(self._p, self._n, self._quad_corners, curved)
+        )
+
     @property
     def scale(self) -> float:
         """World units per object-space unit (the radius; 1 for a mesh of one point)."""
@@ -185,6 +196,50 @@ def _corner_arrays(p, n, tri, mode, linear_below):
         parts["curved"].append(cur.reshape(-1, 12))
     cat = lambda xs, w: np.concatenate(xs) if xs else np.zeros((0, w), dtype=np.float32)  # noqa: E731
     return cat(parts["linear"], 6), cat(parts["curved"], 12)
+
+
+#: The two triangles of each quad in the corners pipeline: phong_quad.geom's strip 0 1 3 2.
+QUAD_TRIANGLES = np.array([0, 1, 3, 3, 1, 2])
+
+
+def _quad_corner_arrays(p, n, quads, mode) -> np.ndarray:
+    out = np.zeros((len(quads), 4, 35), dtype=np.float32)
+    for lo in range(0, len(quads), CHUNK):
+        c = quads[lo : lo + CHUNK]
+        pq, nq = p[c].astype(np.float64), n[c].astype(np.float64)  # (M, 4, 3)
+        o = out[lo : lo + CHUNK]
+        o[..., :3] = pq
+        # the plane of phong_quad.geom: normal cross(p2 - p0, p3 - p1), x along p1 - p0
+        normal = _unit(np.cross(pq[:, 2] - pq[:, 0], pq[:, 3] - pq[:, 1]))
+        ex = pq[:, 1] - pq[:, 0]
+        ex = _unit(ex - np.einsum("md,md->m", ex, normal)[:, None] * normal)
+        ey = np.cross(normal, ex)
+        rel = pq - pq[:, :1]
+        plane = np.stack([np.einsum("mkd,md->mk", rel, ex), np.einsum("mkd,md->mk", rel, ey)], axis=-1)  # (M, 4, 2)
+        o[..., 3:5] = plane
+        o[..., 5:9] = plane[:, None, 1:3].reshape(-1, 1, 4)
+        o[..., 9:11] = plane[:, None, 3]
+        o[..., 11:23] = nq.reshape(-1, 1, 12)
+        if mode is not None:
+            edges = ((0, 1), (3, 2), (0, 3), (1, 2))
+            i, j = np.array(edges).T
+            b = edge_bulges_along(pq[:, i], pq[:, j], nq[:, i], nq[:, j], mode)  # (M, 4, 3)
+            o[..., 23:35] = b.reshape(-1, 1, 12)
+    return out.reshape(-1, 35)
+
+
+def edge_bulges_along(p0, p1, n0, n1, mode) -> np.ndarray:
+    """The s^2 coefficient of edges p0 -> p1 with end normals n0, n1 in ``mode``."""
+    from app.interpolation import edge_quadratic, pn_edge_b
+
+    if mode == "pn":
+        return pn_edge_b(n0, n1, p1 - p0)
+    return edge_quadratic(n0, n1, p1 - p0)[1]
+
+
+def _unit(v):
+    length = np.linalg.norm(v, axis=-1, keepdims=True)
+    return np.divide(v, length, out=np.zeros_like(v), where=length > 0)
 
 
 CHUNK = 1 << 18

@@ -14,7 +14,7 @@ import numpy as np
 from app.errors import PhongError
 from app.render import AOVS, MODES
 from app.render.camera import Camera, gl_bytes
-from app.render.geometry import ShadingGeometry
+from app.render.geometry import QUAD_TRIANGLES, ShadingGeometry
 from app.render.lights import Rig
 from app.render.shaders import program, set_uniforms
 
@@ -61,7 +61,9 @@ class Scene:
         """The vbo of "tri", "pair", "quad", "plain" or ("curved", mode); None if empty."""
         if key not in self._buffers:
             g = self.geometry
-            if isinstance(key, tuple):  # ("linear" or "curved", mode, linear_below)
+            if isinstance(key, tuple) and key[0] == "quad corners":  # ("quad corners", mode)
+                data = g.quad_corner_arrays(key[1])
+            elif isinstance(key, tuple):  # ("linear" or "curved", mode, linear_below)
                 linear, curved = g.corner_arrays(key[1], key[2])
                 data = linear if key[0] == "linear" else curved
             else:
@@ -79,6 +81,19 @@ class Scene:
         buffer key ("linear" or "curved", mode, linear_below)) for ``prog``; None if empty."""
         key = (primitive, id(prog))
         if key not in self._vaos:
+            if isinstance(primitive, tuple) and primitive[0] == "quad corners":
+                buf = self.buffer(primitive)
+                names = ["in_position", "in_plane", "in_q12", "in_q3"] + [f"in_n{k}" for k in range(4)]
+                names += [f"in_b{k}" for k in range(4)]
+                sizes = [3, 2, 4, 2] + [3] * 8
+                layout = " ".join(f"{k}f" if n in prog else f"{k}x4" for n, k in zip(names, sizes, strict=True))
+                quads = len(self.geometry.quad_corner_arrays(primitive[1])) // 4
+                index = (np.arange(quads, dtype=np.int32)[:, None] * 4 + QUAD_TRIANGLES).astype(np.int32)
+                ibo = self.ctx.buffer(index.tobytes())
+                self._buffers[("index", primitive)] = ibo
+                content = [(buf, layout, *[n for n in names if n in prog])]
+                self._vaos[key] = prog.ctx.vertex_array(prog, content, index_buffer=ibo, index_element_size=4)
+                return self._vaos[key]
             if isinstance(primitive, tuple):
                 buf = self.buffer(primitive)
                 if buf is None:
@@ -140,11 +155,14 @@ class Renderer:
             outputs = {f"OUT_{name.upper()}": str(i) for i, name in enumerate(aovs)}
             if primitive == "plain":
                 prog = program(self.ctx, "plain.vert", "plain.frag", defines=outputs)
-            elif primitive == "corner":
+            elif primitive in ("corner", "quad corner"):
                 defines = {"MODE": str(MODES.index(mode)), **outputs}
+                if primitive == "quad corner":
+                    defines["QUAD"] = "1"
                 if self.occluded == "linear":
                     defines["OCCLUDED_LINEAR"] = "1"
-                prog = program(self.ctx, "phong_corner.vert", "phong.frag", defines=defines)
+                vert = "phong_corner.vert" if primitive == "corner" else "phong_quad_corner.vert"
+                prog = program(self.ctx, vert, "phong.frag", defines=defines)
             else:
                 defines = {"MODE": str(MODES.index(mode)), **outputs}
                 if primitive == "quad":
@@ -173,10 +191,11 @@ class Renderer:
 
         pipeline "phong" draws triangles, triangle pairs and quads through the geometry
         shaders (the reference the others are tested against); "corners" (the default,
-        DEFAULT_PIPELINE) draws the triangles of the linear and curved modes without one, each
-        corner carrying its triangle's field as linear pieces (shaders/phong_corner.vert),
-        those whose curved field stays within ``linear_below`` degrees of the linear one
-        drawn linear, and the rest as "phong" does; "plain" draws every face fanned into
+        DEFAULT_PIPELINE) draws the linear and curved modes without one: each triangle's
+        corners carry its field as linear pieces (shaders/phong_corner.vert), those whose
+        curved field stays within ``linear_below`` degrees of the linear one drawn linear,
+        and each quad's corners carry what phong_quad.geom forms per quad
+        (shaders/phong_quad_corner.vert); flat and gouraud go as "phong"; "plain" draws every face fanned into
         triangles with the cheapest per-fragment linear Phong (no geometry shader), the
         baseline of the render benchmark.
         """
@@ -216,7 +235,7 @@ class Renderer:
             # linear one drawn linear, the others curved, both without a geometry shader
             below = self.linear_below if mode != "linear" else 0.0
             draws = [("corner", ("linear", mode, below), "linear"), ("corner", ("curved", mode, below), mode)]
-            draws.append(("quad", "quad", mode))
+            draws.append(("quad corner", ("quad corners", mode), mode))
         else:
             draws = [(k, k, mode) for k in ("tri", "pair", "quad")]
         for kind, buffer, draw_mode in draws:
