@@ -206,6 +206,8 @@ def test_render_command_writes_png_with_alpha_and_exr_aovs(tmp_path):
         (["--crease", "-5"], "argument --crease: '-5': expected an angle in degrees between 0 and 180"),
         (["--crease", "nan"], "argument --crease: 'nan' is not a finite number"),
         (["--up", "w"], "argument --up: invalid choice: 'w'"),
+        (["--linear-below", "-1"], "--linear-below -1.0: expected an angle in degrees between 0 and 180"),
+        (["--linear-below", "nan"], "--linear-below nan: expected an angle in degrees between 0 and 180"),
     ],
 )
 def test_render_bad_options(tmp_path, args, message):

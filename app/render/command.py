@@ -43,6 +43,14 @@ def add_parser(sub) -> None:
         "paper defines it (default) or the linear normal (removes the fold on grazing walls; shaders/phong.frag)",
     )
     p.add_argument(
+        "--linear-below",
+        type=float,
+        default=None,
+        metavar="DEG",
+        help="draw a triangle with the linear field where its curved field provably stays within DEG degrees "
+        "of it (the paper's footnote 9; default 0.1, under one 8-bit level with the default lights; 0: never)",
+    )
+    p.add_argument(
         "--light",
         action="append",
         metavar="X,Y,Z:R,G,B",
@@ -175,7 +183,7 @@ def run(args) -> int:
     from app.render.geometry import shading_geometry
     from app.render.images import write_image
     from app.render.lights import parse_vector
-    from app.render.renderer import Renderer
+    from app.render.renderer import LINEAR_BELOW, Renderer
 
     if args.mode not in MODES:
         raise PhongError(f"--mode {args.mode!r}: expected one of {', '.join(MODES)}")
@@ -188,7 +196,8 @@ def run(args) -> int:
         raise PhongError(f"{out}: the {args.aov} AOV is float data, expected an .exr file")
     check_outputs([args.mesh], [("output image", out)])
     rig = rig_from_args(args)
-    renderer = Renderer(occluded=args.occluded)
+    below = LINEAR_BELOW if args.linear_below is None else args.linear_below
+    renderer = Renderer(occluded=args.occluded, linear_below=below)
     renderer.check_target(size, args.samples, (args.aov,))
     mesh = load_mesh_reporting(args.mesh)
     normals, signs = mesh_normals(mesh, args.normals, args.weights, args.crease, args.sharp_corners)
