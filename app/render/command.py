@@ -60,6 +60,14 @@ def add_parser(sub) -> None:
         "paper defines it (default) or the linear normal (removes the fold on grazing walls; shaders/phong.frag)",
     )
     p.add_argument(
+        "--linear-below",
+        type=float,
+        default=None,
+        metavar="DEG",
+        help="draw a triangle with the linear field where its curved field provably stays within DEG degrees "
+        "of it (the paper's footnote 9; default 0.1, under one 8-bit level with the default lights; 0: never)",
+    )
+    p.add_argument(
         "--light",
         action="append",
         metavar="X,Y,Z:R,G,B",
@@ -189,6 +197,14 @@ def mesh_normals(mesh, source: str | None, weights=None, crease=None, sharp_corn
     return r.corner_normal, r.face_sign
 
 
+def render_image(renderer, scene, camera, mode, size, rig, samples=4, aov="beauty", suffix=".png"):
+    """The image ``render`` writes: the beauty for a PNG as 8-bit straight RGBA
+    (``Renderer.render_beauty8``), anything else as float32 from ``Renderer.render``."""
+    if aov == "beauty" and suffix.lower() == ".png":
+        return renderer.render_beauty8(scene, camera, mode, size, rig, samples=samples)
+    return getattr(renderer.render(scene, camera, mode, size, rig, samples=samples, aovs=(aov,)), aov)
+
+
 def run(args) -> int:
     from app.meshio import load_mesh_reporting
     from app.meshio.atomic import check_outputs
@@ -196,7 +212,7 @@ def run(args) -> int:
     from app.render.geometry import shading_geometry
     from app.render.images import write_image
     from app.render.lights import parse_vector
-    from app.render.renderer import Renderer
+    from app.render.renderer import LINEAR_BELOW, Renderer
 
     if args.mode not in MODES:
         raise PhongError(f"--mode {args.mode!r}: expected one of {', '.join(MODES)}")
@@ -219,7 +235,8 @@ def run(args) -> int:
         check_options(args.mode, args.occluded)
         renderer = ScanlineRenderer()
     else:
-        renderer = Renderer(occluded=args.occluded)
+        below = LINEAR_BELOW if args.linear_below is None else args.linear_below
+        renderer = Renderer(occluded=args.occluded, linear_below=below)
         renderer.check_geometry(geometry_kind, args.mode)
     renderer.check_target(size, args.samples, (args.aov,))
     mesh = load_mesh_reporting(args.mesh)
@@ -237,10 +254,14 @@ def run(args) -> int:
         )
     camera = orbit(geometry.centre, geometry.radius, az, el, size[0] / size[1], zoom=args.zoom, up=args.up,
                    projection=getattr(args, "projection", "perspective"))  # fmt: skip
-    scene = geometry if scanline else renderer.scene(geometry)
-    extra = {} if scanline else {"geometry": geometry_kind}
-    frame = renderer.render(scene, camera, args.mode, size, rig, samples=args.samples, aovs=(args.aov,), **extra)
-    image = getattr(frame, args.aov)
+    if scanline or geometry_kind != "flat":
+        scene = geometry if scanline else renderer.scene(geometry)
+        extra = {} if scanline else {"geometry": geometry_kind}
+        frame = renderer.render(scene, camera, args.mode, size, rig, samples=args.samples, aovs=(args.aov,), **extra)
+        image = getattr(frame, args.aov)
+    else:
+        scene = renderer.scene(geometry)
+        image = render_image(renderer, scene, camera, args.mode, size, rig, args.samples, args.aov, out.suffix)
     write_image(out, image)
     which = " (scanline)" if scanline else (" (curved geometry)" if geometry_kind == "curved" else "")
     print(f"{out}: {args.aov}, {args.mode}{which}, {size[0]}x{size[1]}, {mesh.n_faces} faces")

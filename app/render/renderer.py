@@ -14,14 +14,22 @@ import numpy as np
 from app.errors import PhongError
 from app.render import AOVS, MODES
 from app.render.camera import Camera, gl_bytes
-from app.render.geometry import ShadingGeometry
+from app.render.geometry import QUAD_TRIANGLES, ShadingGeometry
 from app.render.lights import Rig
 from app.render.shaders import program, set_uniforms
 
-PIPELINES = ("phong", "plain")
+PIPELINES = ("phong", "corners", "plain")
 GEOMETRIES = ("flat", "curved")  # --geometry: the paper's flat facets, or the edge cubics (issue 14)
 CURVED_GEOMETRY_MODES = ("linear", "quadratic", "pn")
 TESSELLATION_VERSION = 400  # OpenGL 4.0: tessellation shaders
+#: The modes the corners pipeline draws without a geometry shader (the others' triangles go
+#: through the geometry shaders there too).
+CORNER_MODES = ("linear", "quadratic", "pn")
+#: Degrees: in the corners pipeline a triangle whose curved field provably stays this close to
+#: its linear field is drawn linear (the paper's footnote 9; ShadingGeometry.corner_arrays).
+LINEAR_BELOW = 0.1
+#: The pipeline draw and render use unless told (chosen by `bench render`; README, Performance).
+DEFAULT_PIPELINE = "corners"
 OCCLUDED = ("field", "linear")  # what a curved mode shows where its field faces away (shaders/phong.frag)
 
 
@@ -43,31 +51,67 @@ class Frame:
 
 
 class Scene:
-    """A mesh's vertex buffers, and a vertex array per program that has drawn it."""
+    """A mesh's vertex buffers (each made when a draw first needs it), and a vertex array
+    per program that has drawn it."""
 
     def __init__(self, renderer: Renderer, geometry: ShadingGeometry):
-        ctx = renderer.ctx
+        self.ctx = renderer.ctx
         self.geometry = geometry
-        self.buffers = {}  # primitive -> vbo
-        for primitive, data in (
-            ("tri", geometry.triangles),
-            ("pair", geometry.pairs),
-            ("quad", geometry.quads),
-            ("plain", geometry.plain),
-        ):
-            if len(data):
-                self.buffers[primitive] = ctx.buffer(data.tobytes())
+        self._buffers = {}  # primitive (or ("curved", mode)) -> vbo, None when empty
         self._vaos = {}
 
-    def vertex_array(self, primitive: str, prog):
+    def buffer(self, key):
+        """The vbo of "tri", "pair", "quad", "plain" or ("curved", mode); None if empty."""
+        if key not in self._buffers:
+            g = self.geometry
+            if isinstance(key, tuple) and key[0] == "quad corners":  # ("quad corners", mode)
+                data = g.quad_corner_arrays(key[1])
+            elif isinstance(key, tuple):  # ("linear" or "curved", mode, linear_below)
+                linear, curved = g.corner_arrays(key[1], key[2])
+                data = linear if key[0] == "linear" else curved
+            else:
+                data = getattr(g, PRIMITIVE_ARRAYS[key])
+            self._buffers[key] = self.ctx.buffer(data.tobytes()) if len(data) else None
+        return self._buffers[key]
+
+    @property
+    def buffers(self) -> dict:
+        """The non-empty buffers of the geometry shader and plain pipelines, by primitive."""
+        return {k: b for k in PRIMITIVE_ARRAYS if (b := self.buffer(k)) is not None}
+
+    def vertex_array(self, primitive, prog):
+        """The vertex array of ``primitive`` ("tri", "pair", "quad", "plain", or a corners
+        buffer key ("linear" or "curved", mode, linear_below)) for ``prog``; None if empty."""
         key = (primitive, id(prog))
         if key not in self._vaos:
-            names = ["in_position", "in_normal"]
-            if primitive != "plain":
-                names += ["in_edge"]
-            # attributes a program does not use (flat shading needs no edges) are skipped
-            layout = " ".join("3f" if n in prog else "3x4" for n in names)
-            content = [(self.buffers[primitive], layout, *[n for n in names if n in prog])]
+            if isinstance(primitive, tuple) and primitive[0] == "quad corners":
+                buf = self.buffer(primitive)
+                names = ["in_position", "in_plane", "in_q12", "in_q3"] + [f"in_n{k}" for k in range(4)]
+                names += [f"in_b{k}" for k in range(4)]
+                sizes = [3, 2, 4, 2] + [3] * 8
+                layout = " ".join(f"{k}f" if n in prog else f"{k}x4" for n, k in zip(names, sizes, strict=True))
+                quads = len(self.geometry.quad_corner_arrays(primitive[1])) // 4
+                index = (np.arange(quads, dtype=np.int32)[:, None] * 4 + QUAD_TRIANGLES).astype(np.int32)
+                ibo = self.ctx.buffer(index.tobytes())
+                self._buffers[("index", primitive)] = ibo
+                content = [(buf, layout, *[n for n in names if n in prog])]
+                self._vaos[key] = prog.ctx.vertex_array(prog, content, index_buffer=ibo, index_element_size=4)
+                return self._vaos[key]
+            if isinstance(primitive, tuple):
+                buf = self.buffer(primitive)
+                if buf is None:
+                    self._vaos[key] = None
+                    return None
+                names = ("in_position", "in_normal", "in_v1", "in_v2")[: 2 if primitive[0] == "linear" else 4]
+                layout = " ".join("3f" if n in prog else "3x4" for n in names)
+                content = [(buf, layout, *[n for n in names if n in prog])]
+            else:
+                names = ["in_position", "in_normal"]
+                if primitive != "plain":
+                    names += ["in_edge"]
+                # attributes a program does not use (flat shading needs no edges) are skipped
+                layout = " ".join("3f" if n in prog else "3x4" for n in names)
+                content = [(self.buffer(primitive), layout, *[n for n in names if n in prog])]
             self._vaos[key] = prog.ctx.vertex_array(prog, content)
         return self._vaos[key]
 
@@ -77,14 +121,14 @@ class Scene:
         key = ("patch_" + primitive, id(prog))
         if key not in self._vaos:
             if primitive == "tri":
-                if "patch_tri" not in self.buffers:
+                if "patch_tri" not in self._buffers:
                     from app.render.patches import patch_triangles
 
                     data = patch_triangles(self.geometry)
-                    self.buffers["patch_tri"] = prog.ctx.buffer(data.tobytes()) if len(data) else None
-                buffer, layout = self.buffers["patch_tri"], "3f 3f"
+                    self._buffers["patch_tri"] = self.ctx.buffer(data.tobytes()) if len(data) else None
+                buffer, layout = self._buffers["patch_tri"], "3f 3f"
             else:
-                buffer, layout = self.buffers.get("quad"), "3f 3f 3x4"
+                buffer, layout = self.buffer("quad"), "3f 3f 3x4"
             if buffer is None:
                 return None
             self._vaos[key] = prog.ctx.vertex_array(prog, [(buffer, layout, "in_position", "in_normal")])
@@ -92,10 +136,14 @@ class Scene:
 
     def release(self):
         for vao in self._vaos.values():
-            vao.release()
-        for b in self.buffers.values():
+            if vao is not None:
+                vao.release()
+        for b in self._buffers.values():
             if b is not None:
                 b.release()
+
+
+PRIMITIVE_ARRAYS = {"tri": "triangles", "pair": "pairs", "quad": "quads", "plain": "plain"}
 
 
 class Renderer:
@@ -107,10 +155,13 @@ class Renderer:
     formula as it is) or "linear" (the fold remedy of issue 10); see shaders/phong.frag.
     """
 
-    def __init__(self, ctx=None, occluded: str = "field"):
+    def __init__(self, ctx=None, occluded: str = "field", linear_below: float = LINEAR_BELOW):
         if occluded not in OCCLUDED:
             raise PhongError(f"--occluded {occluded!r}: expected one of {', '.join(OCCLUDED)}")
+        if not (np.isfinite(linear_below) and 0 <= linear_below <= 180):
+            raise PhongError(f"--linear-below {linear_below}: expected an angle in degrees between 0 and 180")
         self.occluded = occluded
+        self.linear_below = float(linear_below)
         if ctx is None:
             from app.render.context import gl_context
 
@@ -127,6 +178,14 @@ class Renderer:
             outputs = {f"OUT_{name.upper()}": str(i) for i, name in enumerate(aovs)}
             if primitive == "plain":
                 prog = program(self.ctx, "plain.vert", "plain.frag", defines=outputs)
+            elif primitive in ("corner", "quad corner"):
+                defines = {"MODE": str(MODES.index(mode)), **outputs}
+                if primitive == "quad corner":
+                    defines["QUAD"] = "1"
+                if self.occluded == "linear":
+                    defines["OCCLUDED_LINEAR"] = "1"
+                vert = "phong_corner.vert" if primitive == "corner" else "phong_quad_corner.vert"
+                prog = program(self.ctx, vert, "phong.frag", defines=defines)
             else:
                 defines = {"MODE": str(MODES.index(mode)), **outputs}
                 if primitive == "quad":
@@ -187,7 +246,7 @@ class Renderer:
         camera: Camera,
         mode: str,
         rig: Rig,
-        pipeline: str = "phong",
+        pipeline: str | None = None,
         aovs: tuple[str, ...] = AOVS,
         geometry: str = "flat",
     ) -> None:
@@ -195,15 +254,22 @@ class Renderer:
         writing ``aovs`` to its attachments 0, 1, ... in that order.
 
         pipeline "phong" draws triangles, triangle pairs and quads through the geometry
-        shaders; "plain" draws every face fanned into triangles with the cheapest
-        per-fragment linear Phong (no geometry shader), the baseline of the render benchmark.
-        ``geometry`` "curved" (pipeline "phong") tessellates every face into the patch of its
-        edge cubics instead (shaders/curved.*, issue 14).
+        shaders (the reference the others are tested against); "corners" (the default,
+        DEFAULT_PIPELINE) draws the linear and curved modes without one: each triangle's
+        corners carry its field as linear pieces (shaders/phong_corner.vert), those whose
+        curved field stays within ``linear_below`` degrees of the linear one drawn linear,
+        and each quad's corners carry what phong_quad.geom forms per quad
+        (shaders/phong_quad_corner.vert); flat and gouraud go as "phong"; "plain" draws every face fanned into
+        triangles with the cheapest per-fragment linear Phong (no geometry shader), the
+        baseline of the render benchmark.
+        ``geometry`` "curved" tessellates every face into the patch of its edge cubics
+        instead (shaders/curved.*, issue 14), whatever the pipeline.
         """
         import moderngl
 
         if mode not in MODES:
             raise PhongError(f"unknown mode {mode!r}, expected one of {', '.join(MODES)}")
+        pipeline = pipeline or DEFAULT_PIPELINE
         if pipeline not in PIPELINES:
             raise PhongError(f"unknown pipeline {pipeline!r}, expected one of {', '.join(PIPELINES)}")
         ctx = self.ctx
@@ -231,14 +297,23 @@ class Renderer:
         if geometry != "flat":
             self.check_geometry(geometry, mode)
             return self._draw_curved(scene, mode, uniforms, aovs)
-        kinds = ["plain"] if pipeline == "plain" else ["tri", "pair", "quad"]
-        for primitive in kinds:
-            if primitive not in scene.buffers:
+        if pipeline == "plain":
+            draws = [("plain", "plain", mode)]
+        elif pipeline == "corners" and mode in CORNER_MODES:
+            # triangles: those whose curved field stays within linear_below degrees of the
+            # linear one drawn linear, the others curved, both without a geometry shader
+            below = self.linear_below if mode != "linear" else 0.0
+            draws = [("corner", ("linear", mode, below), "linear"), ("corner", ("curved", mode, below), mode)]
+            draws.append(("quad corner", ("quad corners", mode), mode))
+        else:
+            draws = [(k, k, mode) for k in ("tri", "pair", "quad")]
+        for kind, buffer, draw_mode in draws:
+            if scene.buffer(buffer) is None:
                 continue
-            prog = self.program(primitive, mode, aovs)
+            prog = self.program(kind, draw_mode, aovs)
             set_uniforms(prog, uniforms)
-            vao = scene.vertex_array(primitive, prog)
-            vao.render(moderngl.LINES_ADJACENCY if primitive in ("pair", "quad") else moderngl.TRIANGLES)
+            vao = scene.vertex_array(buffer, prog)
+            vao.render(moderngl.LINES_ADJACENCY if kind in ("pair", "quad") else moderngl.TRIANGLES)
 
     def limits(self) -> dict:
         """What this context can draw into: the largest side, the sample counts it takes."""
@@ -269,31 +344,35 @@ class Renderer:
                 f"read-back; {available / 2**30:.1f} GiB of memory is available: use a smaller size or fewer samples"
             )
 
-    def target(self, size: tuple[int, int], samples: int, tag: str = "", aovs: tuple[str, ...] = AOVS):
+    def target(self, size: tuple[int, int], samples: int, tag: str = "", aovs: tuple[str, ...] = AOVS, formats=None):
         """(framebuffer to draw in, single-sample framebuffer to read, resolve pairs),
         cached per size, sample count and AOVs: one attachment per AOV, in the format it is
         kept in (AOV_FORMATS). With MSAA each attachment is resolved through a pair of
         one-attachment framebuffers, so the blit is unambiguous. A size or sample count the
-        context cannot take is a PhongError (:meth:`check_target`)."""
+        context cannot take is a PhongError (:meth:`check_target`). ``formats``: the
+        format of each AOV's attachment, AOV_FORMATS' unless given (``render_beauty8``)."""
         import moderngl
 
-        key = (size, samples, tag, aovs)
+        formats = tuple(formats or (AOV_FORMATS[a] for a in aovs))
+        key = (size, samples, tag, aovs, formats)
         if key not in self._targets:
             self.check_target(size, samples, aovs)
             try:
-                self._targets[key] = self._new_target(size, samples, aovs)
+                self._targets[key] = self._new_target(size, samples, formats)
             except moderngl.Error as exc:  # GL_OUT_OF_MEMORY and the like
                 w, h = size
                 raise PhongError(f"cannot make a {w}x{h} framebuffer with {samples} samples: {exc}") from None
         return self._targets[key]
 
-    def _new_target(self, size, samples, aovs):
+    def _new_target(self, size, samples, formats):
         ctx = self.ctx
-        textures = [ctx.texture(size, 4, dtype=AOV_FORMATS[a]) for a in aovs]
-        resolve = ctx.framebuffer(color_attachments=textures, depth_attachment=ctx.depth_renderbuffer(size))
+        textures = [ctx.texture(size, 4, dtype=f) for f in formats]
+        # the resolved target needs a depth buffer only where it is drawn in (no MSAA)
+        depth = ctx.depth_renderbuffer(size) if samples == 1 else None
+        resolve = ctx.framebuffer(color_attachments=textures, depth_attachment=depth)
         draw, pairs = resolve, []
         if samples > 1:
-            buffers = [ctx.renderbuffer(size, 4, samples=samples, dtype=AOV_FORMATS[a]) for a in aovs]
+            buffers = [ctx.renderbuffer(size, 4, samples=samples, dtype=f) for f in formats]
             draw = ctx.framebuffer(
                 color_attachments=buffers, depth_attachment=ctx.depth_renderbuffer(size, samples=samples)
             )
@@ -311,7 +390,7 @@ class Renderer:
         size: tuple[int, int],
         rig: Rig | None = None,
         samples: int = 1,
-        pipeline: str = "phong",
+        pipeline: str | None = None,
         aovs: tuple[str, ...] = AOVS,
         geometry: str = "flat",
     ) -> Frame:
@@ -322,13 +401,61 @@ class Renderer:
         resolve = self.render_to(scene, camera, mode, size, rig, samples, pipeline, aovs=aovs, geometry=geometry)
         return self._read(resolve, size, rig, scene.geometry, aovs)
 
-    def render_to(self, scene, camera, mode, size, rig, samples=1, pipeline="phong", tag="", overlay=None, aovs=AOVS,
-                  geometry="flat"):  # fmt: skip
+    def render_beauty8(
+        self,
+        scene: Scene,
+        camera: Camera,
+        mode: str,
+        size: tuple[int, int],
+        rig: Rig | None = None,
+        samples: int = 1,
+        pipeline: str | None = None,
+        geometry: str = "flat",
+    ) -> np.ndarray:
+        """The beauty image as a PNG holds it: (H, W, 4) uint8, sRGB-encoded colour with
+        straight alpha over the background, top row first.
+
+        Drawn into an RGBA8 target (what an 8-bit file keeps; ``render`` keeps half floats),
+        resolved on the GPU, read back into one preallocated array and un-premultiplied and
+        composited in 8-bit rows a few at a time (``unpremultiply8``), so the read-back
+        allocates about two bytes per pixel per channel, not the float path's dozens.
+        Against ``render``'s beauty rounded to 8 bits: within a level where the mesh covers
+        a pixel (that path rounds to half floats first: a few per cent of values, those
+        near a half level, round the other way). On an edge pixel of coverage a: each
+        sample rounds its colour (half a level), the resolve rounds the premultiplied mean
+        (up to a level), which the division by a scales, and both paths round once more:
+        the straight colour within 1 / a + 1.5 levels, and composited, as a viewer sees it,
+        within a (1 / a + 1.5) <= 2.5 levels (tests/test_beauty8.py). PNG keeps 8 bits."""
+        rig = rig or Rig()
+        self.check_geometry(geometry, mode)
+        resolve = self.render_to(
+            scene, camera, mode, size, rig, samples, pipeline, aovs=("beauty",), formats=("f1",), geometry=geometry
+        )
+        w, h = size
+        raw = np.empty((h, w, 4), dtype=np.uint8)
+        resolve.read_into(raw, components=4, attachment=0, dtype="f1")
+        return unpremultiply8(raw, rig.background)
+
+    def render_to(
+        self,
+        scene,
+        camera,
+        mode,
+        size,
+        rig,
+        samples=1,
+        pipeline=None,
+        tag="",
+        overlay=None,
+        aovs=AOVS,
+        formats=None,
+        geometry="flat",
+    ):
         """Render into the cached offscreen target ``tag`` and resolve it on the GPU; the
         single-sample framebuffer with one attachment per AOV in ``aovs`` (beauty
         premultiplied by coverage; normal; position), in that order.
         ``overlay(camera)``, if given, draws more (the viewer's lines) before the resolve."""
-        draw, resolve, pairs = self.target(tuple(size), samples, tag, aovs)
+        draw, resolve, pairs = self.target(tuple(size), samples, tag, aovs, formats)
         draw.use()
         draw.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
         if overlay is not None:
@@ -338,7 +465,7 @@ class Renderer:
             # the surface is seen at a grazing angle.
             self.ctx.polygon_offset = OVERLAY_POLYGON_OFFSET
         try:
-            self.draw(scene, camera, mode, rig, pipeline, aovs, geometry)
+            self.draw(scene, camera, mode, rig, pipeline, aovs, geometry=geometry)
         finally:
             self.ctx.polygon_offset = (0.0, 0.0)
         if overlay is not None:
@@ -373,6 +500,30 @@ class Renderer:
             with np.errstate(over="ignore"):  # beyond float32 (a mesh in 1e100 units): inf, as float32 says
                 frame.position = world.astype(np.float32)
         return frame
+
+
+def unpremultiply8(raw: np.ndarray, background=(0.0, 0.0, 0.0, 0.0)) -> np.ndarray:
+    """(H, W, 4) uint8 straight-alpha image, top row first, from ``raw``: (H, W, 4) uint8
+    colour premultiplied by coverage as GL reads it back (bottom row first), composited over
+    ``background`` (straight RGBA in [0, 1]), each value rounded to nearest.
+
+    Only the pixels that need it are touched: a covered pixel (alpha 255) is already
+    straight, an empty one (alpha 0) is transparent black or the background, and only the
+    edge pixels between (a few per cent of a frame) are divided, in float32."""
+    out = raw[::-1].copy()  # top row first; the one image-sized allocation
+    flat = out.reshape(-1, 4)
+    alpha = flat[:, 3]
+    bg = np.asarray(background, dtype=np.float32)
+    edge = np.flatnonzero((alpha != 0) & (alpha != 255))
+    px = flat[edge].astype(np.float32) * (1 / 255)  # premultiplied colour, coverage
+    cover = px[:, 3:]
+    behind = bg[3] * (1 - cover)  # how much of the background shows
+    a = cover + behind
+    rgb = (px[:, :3] + bg[:3] * behind) / a
+    flat[edge] = np.rint(np.clip(np.concatenate([rgb, a], axis=1), 0, 1) * 255).astype(np.uint8)
+    if bg[3] > 0:
+        flat[alpha == 0] = np.rint(np.clip(bg, 0, 1) * 255).astype(np.uint8)
+    return out
 
 
 def check_aovs(aovs) -> tuple[str, ...]:
