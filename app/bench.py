@@ -3,6 +3,14 @@
 ``phong-revisited bench normals``: the three passes and the whole command (read OBJ,
 compute, write OBJ, in a fresh process) against trimesh's load + fix_winding +
 vertex_normals + export, on icospheres with 30% of the faces flipped.
+With ``--peers``, the engine's core call (``compute_normals`` on an in-memory mesh) against
+the core calls of the fastest peers that are importable (the ``[peers]`` extra installs
+them), in one process, CPU time, interleaved, median of the repeats:
+
+* libigl: ``igl.bfs_orient(F)`` then ``igl.per_vertex_normals(V, F_oriented)``;
+* pymeshlab: ``meshing_re_orient_faces_coherently`` then ``compute_normal_per_vertex`` on a
+  MeshSet holding the mesh (built, like the engine's PolygonMesh, outside the timed part).
+
 ``bench render`` (app/render/bench.py), ``bench scanline`` (app/scanline/bench.py).
 """
 
@@ -40,6 +48,16 @@ def add_parser(sub) -> None:
         "--trimesh-repeat", type=count, default=1, help="runs of trimesh per size (median; 20-90 s each; default 1)"
     )
     n.add_argument("--no-trimesh", action="store_true", help="skip trimesh (slow on 1.3 M faces)")
+    n.add_argument("--no-command", action="store_true", help="skip the whole command (and trimesh)")
+    n.add_argument(
+        "--peers",
+        action="store_true",
+        help="also time the core calls of libigl and pymeshlab (those importable; pip install '.[peers]') "
+        "against compute_normals, CPU time, interleaved",
+    )
+    n.add_argument(
+        "--peer-repeat", type=count, default=7, help="rounds of the engine and each peer (median; default 7)"
+    )
     n.add_argument("--json", action="store_true", help="print JSON instead of a table")
     n.set_defaults(run=_run_bench_normals)
     from app.render import bench as render_bench
@@ -97,6 +115,89 @@ def _timed_process(cmd: list[str]) -> tuple[float, float]:
     return wall, usage.ru_maxrss / 1024.0
 
 
+def _peer_calls(vertices, faces) -> dict:
+    """name -> (prepare, timed): ``prepare()`` builds the peer's input outside the timed part,
+    ``timed(prepared)`` is the core call. Only the peers that import."""
+    peers = {}
+    try:
+        import igl
+    except ImportError:
+        pass
+    else:
+        v = np.ascontiguousarray(vertices, dtype=np.float64)
+        f = np.ascontiguousarray(faces, dtype=np.int64)
+
+        def igl_call(_):
+            oriented, _components = igl.bfs_orient(f)
+            return igl.per_vertex_normals(v, oriented)
+
+        peers["libigl"] = (lambda: None, igl_call)
+    try:
+        import pymeshlab
+    except ImportError:
+        pass
+    else:
+        v = np.ascontiguousarray(vertices, dtype=np.float64)
+        f = np.ascontiguousarray(faces, dtype=np.int32)
+
+        def meshlab_prepare():
+            ms = pymeshlab.MeshSet()
+            ms.add_mesh(pymeshlab.Mesh(vertex_matrix=v, face_matrix=f))
+            return ms
+
+        def meshlab_call(ms):
+            ms.meshing_re_orient_faces_coherently()
+            ms.compute_normal_per_vertex()
+            return ms
+
+        peers["pymeshlab"] = (meshlab_prepare, meshlab_call)
+    return peers
+
+
+def _cpu_time(call, prepared) -> float:
+    t0 = time.process_time()
+    call(prepared)
+    return time.process_time() - t0
+
+
+def peer_times(mesh, vertices, faces, rounds: int) -> dict:
+    """CPU seconds (median over ``rounds``) of ``compute_normals(mesh)`` ("engine") and of each
+    peer's core call, interleaved: every round runs each once, in an order rotating by round.
+    Returns name -> {cpu_seconds, ratio_to_engine, min_cpu_seconds, max_cpu_seconds, rounds}."""
+    from app.mesh import PolygonMesh
+    from app.normals import compute_normals
+
+    calls = {
+        "engine": (
+            lambda: PolygonMesh(mesh.vertices, mesh.face_offsets, mesh.corner_vertices),
+            compute_normals,
+        ),
+        **_peer_calls(vertices, faces),
+    }
+    names = list(calls)
+    for name in names:  # warm-up: compiled kernels, first-call costs
+        prepare, call = calls[name]
+        call(prepare())
+    times = {name: [] for name in names}
+    for r in range(rounds):
+        for name in names[r % len(names) :] + names[: r % len(names)]:
+            prepare, call = calls[name]
+            prepared = prepare()
+            times[name].append(_cpu_time(call, prepared))
+            del prepared
+    median = {name: statistics.median(t) for name, t in times.items()}
+    return {
+        name: {
+            "cpu_seconds": median[name],
+            "ratio_to_engine": median[name] / median["engine"],
+            "min_cpu_seconds": min(times[name]),
+            "max_cpu_seconds": max(times[name]),
+            "rounds": rounds,
+        }
+        for name in names
+    }
+
+
 def _run_bench_normals(args) -> int:
     from app.mesh import PolygonMesh
     from app.normals import compute_normals
@@ -119,24 +220,30 @@ def _run_bench_normals(args) -> int:
             radial /= np.linalg.norm(radial, axis=1)[:, None]
             cos = np.clip(np.einsum("ij,ij->i", result.corner_normal, radial), -1, 1)
             worst_deg = float(np.degrees(np.arccos(cos)).max())
-            src = tmp / f"sphere{sub}.obj"
-            _write_plain_obj(src, vertices, faces)
-            runs = [
-                _timed_process([sys.executable, "-m", "app", "normals", str(src), "-o", str(tmp / f"ours{sub}.obj")])
-                for _ in range(args.command_repeat)
-            ]
-            ours = statistics.median(r[0] for r in runs)
-            ours_peak = max(r[1] for r in runs)
             row = {
                 "faces": len(faces),
                 "passes_seconds": passes,
                 "faces_per_second": len(faces) / passes,
-                "command_seconds": ours,
-                "command_peak_mib": ours_peak,
+                "ns_per_face": passes / len(faces) * 1e9,
                 "worst_normal_error_deg": worst_deg,
                 "flipped_back": bool(np.array_equal(result.flipped, flipped)),
+                "pass_seconds": result.stats.get("pass_seconds"),
             }
-            if not args.no_trimesh:
+            if args.peers:
+                row["peers"] = peer_times(mesh, vertices, faces, args.peer_repeat)
+            if not args.no_command:
+                src = tmp / f"sphere{sub}.obj"
+                _write_plain_obj(src, vertices, faces)
+                runs = [
+                    _timed_process(
+                        [sys.executable, "-m", "app", "normals", str(src), "-o", str(tmp / f"ours{sub}.obj")]
+                    )
+                    for _ in range(args.command_repeat)
+                ]
+                ours = statistics.median(r[0] for r in runs)
+                row["command_seconds"] = ours
+                row["command_peak_mib"] = max(r[1] for r in runs)
+            if not args.no_trimesh and not args.no_command:
                 runs = [
                     _timed_process([sys.executable, "-c", _TRIMESH_SCRIPT, str(src), str(tmp / f"trimesh{sub}.obj")])
                     for _ in range(args.trimesh_repeat)
@@ -157,9 +264,15 @@ def _run_bench_normals(args) -> int:
 def _row_text(r: dict) -> str:
     text = (
         f"{r['faces']:>9,} faces  passes {r['passes_seconds']:.3f} s "
-        f"({r['faces_per_second'] / 1e6:.2f} M faces/s)  command {r['command_seconds']:.2f} s "
-        f"(peak {r['command_peak_mib']:.0f} MiB)  worst {r['worst_normal_error_deg']:.4f} deg"
+        f"({r['faces_per_second'] / 1e6:.2f} M faces/s, {r['ns_per_face']:.0f} ns/face)  "
+        f"worst {r['worst_normal_error_deg']:.4f} deg"
     )
+    if "command_seconds" in r:
+        text += f"  command {r['command_seconds']:.2f} s (peak {r['command_peak_mib']:.0f} MiB)"
+    if "peers" in r:
+        text += "\n" + " " * 16 + "CPU time, interleaved:"
+        for name, q in r["peers"].items():
+            text += f"  {name} {q['cpu_seconds']:.3f} s ({q['ratio_to_engine']:.2f}x)"
     if "trimesh_seconds" in r:
         text += f"  trimesh {r['trimesh_seconds']:.2f} s  ratio {r['ratio_trimesh_to_command']:.1f}x"
     return text
