@@ -18,11 +18,12 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 
 from app.mesh import PolygonMesh
-from app.normals.edges import EdgeTable, multi_use_edges, two_use_edges
+from app.normals.edges import EdgeTable
 from app.normals.face_normals import FaceNormals
-from app.normals.signed_union import signed_components
+from app.normals.signed_union import flatten, new_forest, union
 
 #: Below this fraction of the bounding box volume a closed class's signed volume is taken
 #: as zero (a flat closed surface, e.g. two coincident sheets) and the majority rule decides.
@@ -61,52 +62,91 @@ def equivalence_classes(
 ) -> Classes:
     """Classes over the good edges, oriented; see the module docstring for the rule."""
     _, c1, c2 = good
-    cf = mesh.corner_face
-    # Two good neighbours are consistent when they traverse their edge in opposite directions.
-    flip = edges.corner_forward[c1] == edges.corner_forward[c2]
-    root, parity, conflict = signed_components(mesh.n_faces, cf[c1], cf[c2], flip)
-
-    is_root = root == np.arange(mesh.n_faces)
-    first_face = np.flatnonzero(is_root)
-    class_of_root = np.cumsum(is_root) - 1
-    face_class = class_of_root[root]
-    n_classes = len(first_face)
-    orientable = ~conflict[first_face]
-    relative = np.where(parity == 1, -1.0, 1.0)  # sign relative to the class's first face
-
-    closed = _closed_classes(mesh, edges, face_class, n_classes)
-
-    # Signed volume by the divergence theorem: V = 1/6 sum_f c_f . N_f (N_f Newell's vector).
-    volume = np.bincount(face_class, weights=fn.volume_term * relative, minlength=n_classes)
     # the threshold in the frame the volume terms are measured in (fn.frame_exponent), so the
     # bounding box's volume neither overflows for a mesh in 1e150 units nor underflows in 1e-150
     extent = np.ptp(mesh.vertices, axis=0) if mesh.n_vertices else np.zeros(3)
     extent = np.ldexp(extent, -fn.frame_exponent)
     vol_eps = VOLUME_EPS * max(float(np.prod(np.maximum(extent, 1e-300))), 1e-300)
-    majority = np.bincount(face_class, weights=fn.area * relative, minlength=n_classes)
-
-    use_volume = closed & orientable & (np.abs(volume) > vol_eps)
-    class_sign = np.where(use_volume, np.sign(volume), np.where(majority < 0, -1.0, 1.0))
-    face_sign = (class_sign[face_class] * relative).astype(np.int8)
+    face_class, face_sign, orientable, closed, first_face = _classes_kernel(
+        np.int64(mesh.n_faces),
+        np.ascontiguousarray(c1, dtype=np.int64),
+        np.ascontiguousarray(c2, dtype=np.int64),
+        mesh.corner_face,
+        edges.corner_forward,
+        fn.volume_term,
+        fn.area,
+        edges.uses,
+        edges.use_start,
+        edges.use_corners,
+        np.float64(vol_eps),
+    )
     return Classes(face_class, face_sign, orientable, closed, first_face)
 
 
-def _closed_classes(mesh, edges, face_class, n_classes) -> np.ndarray:
-    """(K,) bool: every edge used by the class is used by exactly two of its corner-edges."""
-    open_ = np.zeros(n_classes, dtype=bool)
-    cf = mesh.corner_face
-    # Edges with one use are boundaries; with two, the class(es) of the two faces.
-    one = np.flatnonzero(edges.uses == 1)
-    open_[face_class[cf[edges.use_corners[edges.use_start[one]]]]] = True
-    _, c1, c2 = two_use_edges(edges)
-    k1, k2 = face_class[cf[c1]], face_class[cf[c2]]
-    split = k1 != k2
-    open_[k1[split]] = True
-    open_[k2[split]] = True
-    # Edges with three or more uses: count the uses of each class on each of them.
-    e, corner = multi_use_edges(edges)
-    if len(e):
-        k = face_class[cf[corner]]
-        pair, count = np.unique(e * np.int64(n_classes) + k, return_counts=True)
-        open_[(pair % n_classes)[count != 2]] = True
-    return ~open_
+@njit(cache=True, nogil=True)
+def _classes_kernel(
+    n_faces, c1, c2, corner_face, corner_forward, volume_term, area, uses, use_start, use_corners, vol_eps
+):
+    """Pass 2 in one compiled function: the union-find with parity over the good edges, the
+    classes numbered by their first face, each class's signed volume and area-weighted
+    winding (summed in face order), which classes are closed, and the face signs."""
+    parent, rel, conflict = new_forest(n_faces)
+    for i in range(c1.shape[0]):
+        # two good neighbours are consistent when they traverse their edge in opposite directions
+        flip = 1 if corner_forward[c1[i]] == corner_forward[c2[i]] else 0
+        union(parent, rel, conflict, corner_face[c1[i]], corner_face[c2[i]], flip)
+    root, parity = flatten(parent, rel)
+    face_class = np.empty(n_faces, np.int64)
+    n_classes = 0
+    for f in range(n_faces):
+        if root[f] == f:
+            face_class[f] = n_classes
+            n_classes += 1
+        else:
+            face_class[f] = face_class[root[f]]
+    first_face = np.empty(n_classes, np.int64)
+    orientable = np.empty(n_classes, np.bool_)
+    volume = np.zeros(n_classes)
+    majority = np.zeros(n_classes)
+    for f in range(n_faces):
+        k = face_class[f]
+        if root[f] == f:
+            first_face[k] = f
+            orientable[k] = not conflict[f]
+        relative = -1.0 if parity[f] == 1 else 1.0  # sign relative to the class's first face
+        # signed volume by the divergence theorem: V = 1/6 sum_f c_f . N_f (N_f Newell's vector)
+        volume[k] += volume_term[f] * relative
+        majority[k] += area[f] * relative
+    # closed: every edge the class uses is used by exactly two of its corner-edges
+    open_ = np.zeros(n_classes, np.bool_)
+    for e in range(uses.shape[0]):
+        s, t = use_start[e], use_start[e + 1]
+        if t - s == 1:  # a boundary
+            open_[face_class[corner_face[use_corners[s]]]] = True
+        elif t - s == 2:
+            k1 = face_class[corner_face[use_corners[s]]]
+            k2 = face_class[corner_face[use_corners[s + 1]]]
+            if k1 != k2:
+                open_[k1] = True
+                open_[k2] = True
+        else:  # three or more uses: count each class's uses on the edge
+            for i in range(s, t):
+                k = face_class[corner_face[use_corners[i]]]
+                same = 0
+                for j in range(s, t):
+                    if face_class[corner_face[use_corners[j]]] == k:
+                        same += 1
+                if same != 2:
+                    open_[k] = True
+    closed = ~open_
+    class_sign = np.empty(n_classes)
+    for k in range(n_classes):
+        if closed[k] and orientable[k] and abs(volume[k]) > vol_eps:
+            class_sign[k] = 1.0 if volume[k] > 0 else -1.0
+        else:
+            class_sign[k] = -1.0 if majority[k] < 0 else 1.0
+    face_sign = np.empty(n_faces, np.int8)
+    for f in range(n_faces):
+        g = class_sign[face_class[f]]
+        face_sign[f] = np.int8(-g if parity[f] == 1 else g)
+    return face_class, face_sign, orientable, closed, first_face

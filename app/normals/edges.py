@@ -57,12 +57,14 @@ def corner_edge_table(a: np.ndarray, b: np.ndarray, n_vertices: int) -> EdgeTabl
     vertex's (small) bucket; the same as one argsort of lo * V + hi, which took 0.5 s for
     3.9 M corner-edges here, against 0.05 s for this compiled kernel.
     """
-    corner_edge, order, use_start, edge_vertices = _edge_kernel(a, b, np.int64(n_vertices))
+    a = np.ascontiguousarray(a, dtype=np.int64)
+    b = np.ascontiguousarray(b, dtype=np.int64)
+    corner_edge, forward, order, use_start, uses, edge_vertices = _edge_kernel(a, b, np.int64(n_vertices))
     return EdgeTable(
         corner_edge=corner_edge,
-        corner_forward=a < b,
+        corner_forward=forward,
         edge_vertices=edge_vertices,
-        uses=np.diff(use_start),
+        uses=uses,
         use_corners=order,
         use_start=use_start,
     )
@@ -70,62 +72,71 @@ def corner_edge_table(a: np.ndarray, b: np.ndarray, n_vertices: int) -> EdgeTabl
 
 @njit(cache=True, nogil=True)
 def _edge_kernel(a, b, n_vertices):
+    """The counting sort of ``corner_edge_table``. Each bucket keeps the higher vertex of its
+    corner-edges beside them (``key``), so the sort inside a bucket and the numbering of the
+    edges read one contiguous array instead of gathering a[c], b[c] again at random."""
     n = a.shape[0]
     count = np.zeros(n_vertices + 1, np.int64)
+    forward = np.empty(n, np.bool_)
     for c in range(n):
-        if a[c] != b[c]:
-            count[min(a[c], b[c]) + 1] += 1
+        x, y = a[c], b[c]
+        forward[c] = x < y
+        if x != y:
+            count[min(x, y) + 1] += 1
     for v in range(n_vertices):
         count[v + 1] += count[v]
-    bucket_start = count.copy()
-    order = np.empty(count[n_vertices], np.int64)
+    m = count[n_vertices]
+    order = np.empty(m, np.int64)
+    key = np.empty(m, np.int64)
     fill = count[:-1].copy()
     for c in range(n):
-        if a[c] != b[c]:
-            lo = min(a[c], b[c])
-            order[fill[lo]] = c
-            fill[lo] += 1
+        x, y = a[c], b[c]
+        if x != y:
+            lo = min(x, y)
+            i = fill[lo]
+            order[i] = c
+            key[i] = max(x, y)
+            fill[lo] = i + 1
     # inside each bucket: stable sort by the higher vertex
     for v in range(n_vertices):
-        s, e = bucket_start[v], bucket_start[v + 1]
+        s, e = count[v], count[v + 1]
         if e - s <= 32:
             for i in range(s + 1, e):
                 c = order[i]
-                key = max(a[c], b[c])
+                k = key[i]
                 j = i - 1
-                while j >= s and max(a[order[j]], b[order[j]]) > key:
+                while j >= s and key[j] > k:
                     order[j + 1] = order[j]
+                    key[j + 1] = key[j]
                     j -= 1
                 order[j + 1] = c
+                key[j + 1] = k
         else:
-            seg = order[s:e].copy()
-            keys = np.empty(e - s, np.int64)
-            for i in range(e - s):
-                keys[i] = max(a[seg[i]], b[seg[i]])
-            idx = np.argsort(keys, kind="mergesort")
-            for i in range(e - s):
-                order[s + i] = seg[idx[i]]
+            idx = np.argsort(key[s:e], kind="mergesort")
+            seg = order[s:e][idx]
+            segk = key[s:e][idx]
+            order[s:e] = seg
+            key[s:e] = segk
     corner_edge = np.full(n, -1, np.int64)
-    m = order.shape[0]
     starts = np.empty(m + 1, np.int64)
     verts = np.empty((m, 2), np.int64)
     n_edges = 0
-    prev_lo = -1
-    prev_hi = -1
-    for i in range(m):
-        c = order[i]
-        lo = min(a[c], b[c])
-        hi = max(a[c], b[c])
-        if lo != prev_lo or hi != prev_hi:
-            starts[n_edges] = i
-            verts[n_edges, 0] = lo
-            verts[n_edges, 1] = hi
-            n_edges += 1
-            prev_lo = lo
-            prev_hi = hi
-        corner_edge[c] = n_edges - 1
+    for v in range(n_vertices):
+        prev_hi = -1
+        for i in range(count[v], count[v + 1]):
+            hi = key[i]
+            if hi != prev_hi:
+                starts[n_edges] = i
+                verts[n_edges, 0] = v
+                verts[n_edges, 1] = hi
+                n_edges += 1
+                prev_hi = hi
+            corner_edge[order[i]] = n_edges - 1
     starts[n_edges] = m
-    return corner_edge, order, starts[: n_edges + 1].copy(), verts[:n_edges].copy()
+    uses = np.empty(n_edges, np.int64)
+    for e in range(n_edges):
+        uses[e] = starts[e + 1] - starts[e]
+    return corner_edge, forward, order, starts[: n_edges + 1].copy(), uses, verts[:n_edges].copy()
 
 
 def two_use_edges(edges: EdgeTable):
@@ -162,23 +173,20 @@ def good_neighbour_edges(mesh: PolygonMesh, edges: EdgeTable):
 
     Returns
     -------
-    edge : (G,) int64, the good edges; c1, c2 : (G,) int64, their two corner-edges
+    edge : (G,) int64, the good edges; c1, c2 : (G,) int64, their two corner-edges (c1 < c2)
     """
-    edge, c1, c2 = two_use_edges(edges)
     cf = mesh.corner_face
-    f1, f2 = cf[c1], cf[c2]
-    keep = f1 != f2
-    edge, c1, c2, f1, f2 = edge[keep], c1[keep], c2[keep], f1[keep], f2[keep]
-
     # Two faces that share two 2-use edges: the partner repeats among a face's corners.
-    shares_other = _repeated_partner(
+    edge, c1, c2 = _good_kernel(
         mesh.face_offsets, edges.corner_edge, edges.uses, edges.use_start, edges.use_corners, cf
-    )[c1]
+    )
 
     # Two faces that share a 2-use edge and an edge with three or more uses: rare (both
     # faces touch a non-manifold edge), so only those candidates are checked, by lookup.
     use_edge, use_corner = multi_use_edges(edges)
     if len(use_edge):
+        f1, f2 = cf[c1], cf[c2]
+        shares_other = np.zeros(len(edge), dtype=bool)
         use_face = cf[use_corner]
         touches = np.zeros(mesh.n_faces, dtype=bool)
         touches[use_face] = True
@@ -198,15 +206,16 @@ def good_neighbour_edges(mesh: PolygonMesh, edges: EdgeTable):
             pos = np.searchsorted(incidence, q)
             hit = incidence[np.minimum(pos, len(incidence) - 1)] == q
             shares_other[owner[on_multi][hit]] = True
-
-    good = ~shares_other
-    return edge[good], c1[good], c2[good]
+        good = ~shares_other
+        edge, c1, c2 = edge[good], c1[good], c2[good]
+    return edge, c1, c2
 
 
 @njit(cache=True, nogil=True)
-def _repeated_partner(face_offsets, corner_edge, uses, use_start, use_corners, corner_face):
-    """(C,) bool: corner c's edge has two uses, and the face across it lies across another
-    2-use edge of c's face too. O(C) for faces up to 64 corners, a sort beyond."""
+def _good_kernel(face_offsets, corner_edge, uses, use_start, use_corners, corner_face):
+    """The 2-use edges between two different faces that share no other 2-use edge, in edge
+    order, as (edge, c1, c2) with c1 < c2. A face's partners (the faces across its 2-use
+    edges) are compared pairwise: O(C) for faces up to 64 corners, a sort beyond."""
     n_c = corner_edge.shape[0]
     partner = np.full(n_c, -1, np.int64)
     for c in range(n_c):
@@ -232,7 +241,22 @@ def _repeated_partner(face_offsets, corner_edge, uses, use_start, use_corners, c
                 if partner[idx[t]] >= 0 and partner[idx[t]] == partner[idx[t + 1]]:
                     repeated[idx[t]] = True
                     repeated[idx[t + 1]] = True
-    return repeated
+    n_e = uses.shape[0]
+    out_e = np.empty(n_e, np.int64)
+    out_1 = np.empty(n_e, np.int64)
+    out_2 = np.empty(n_e, np.int64)
+    g = 0
+    for e in range(n_e):
+        if uses[e] != 2:
+            continue
+        s = use_start[e]
+        u, w = use_corners[s], use_corners[s + 1]
+        c1, c2 = min(u, w), max(u, w)
+        if corner_face[c1] == corner_face[c2] or repeated[c1]:
+            continue
+        out_e[g], out_1[g], out_2[g] = e, c1, c2
+        g += 1
+    return out_e[:g].copy(), out_1[:g].copy(), out_2[:g].copy()
 
 
 def concat_ranges(starts: np.ndarray, counts: np.ndarray) -> np.ndarray:
