@@ -120,48 +120,57 @@ def _face_kernel(vertices, offsets, corners, ratio, k_frame):
         if k == 0:
             degenerate[f] = True
             continue
-        o = vertices[corners[s]]
+        j0 = corners[s]
+        o0, o1, o2 = vertices[j0, 0], vertices[j0, 1], vertices[j0, 2]
         # the face's scale: the power of two of its largest difference from the first
         # vertex; differences are in the mesh's units (unit = 1) unless they overflow
         unit_scale = 1.0
         in_frame = False
         big = 0.0
         for i in range(1, k):
-            a = vertices[corners[s + i]]
-            big = max(big, abs(a[0] - o[0]), abs(a[1] - o[1]), abs(a[2] - o[2]))
+            j = corners[s + i]
+            big = max(big, abs(vertices[j, 0] - o0), abs(vertices[j, 1] - o1), abs(vertices[j, 2] - o2))
         if not np.isfinite(big):
             unit_scale = frame
             in_frame = True
             big = 0.0
             for i in range(1, k):
-                a = vertices[corners[s + i]]
-                big = max(big, abs(a[0] * frame - o[0] * frame), abs(a[1] * frame - o[1] * frame))
-                big = max(big, abs(a[2] * frame - o[2] * frame))
+                j = corners[s + i]
+                a0, a1, a2 = vertices[j, 0], vertices[j, 1], vertices[j, 2]
+                big = max(big, abs(a0 * frame - o0 * frame), abs(a1 * frame - o1 * frame))
+                big = max(big, abs(a2 * frame - o2 * frame))
         if big == 0.0:  # every corner at one point (or one corner)
             degenerate[f] = True
             continue
         # differences times g are below 1 in magnitude (at least 2**-51 for subnormal ones)
         fe = max(math.frexp(big)[1], -1023)
         g = math.ldexp(1.0, -fe)
-        ox, oy, oz = o[0] * unit_scale, o[1] * unit_scale, o[2] * unit_scale
+        ox, oy, oz = o0 * unit_scale, o1 * unit_scale, o2 * unit_scale
         nx = ny = nz = 0.0
         cx = cy = cz = 0.0
         perimeter = 0.0
+        # the corners relative to the first, in the face's scale (each read once)
+        j = corners[s]
+        bx = (vertices[j, 0] * unit_scale - ox) * g
+        by = (vertices[j, 1] * unit_scale - oy) * g
+        bz = (vertices[j, 2] * unit_scale - oz) * g
+        fx, fy, fz = bx, by, bz
         for i in range(k):
-            a = vertices[corners[s + i]]
-            b = vertices[corners[s + (i + 1) % k]]
-            ax = (a[0] * unit_scale - ox) * g
-            ay = (a[1] * unit_scale - oy) * g
-            az = (a[2] * unit_scale - oz) * g
-            bx = (b[0] * unit_scale - ox) * g
-            by = (b[1] * unit_scale - oy) * g
-            bz = (b[2] * unit_scale - oz) * g
+            ax, ay, az = bx, by, bz
+            j = corners[s + i]
+            cx += vertices[j, 0] * frame
+            cy += vertices[j, 1] * frame
+            cz += vertices[j, 2] * frame
+            if i + 1 < k:
+                j = corners[s + i + 1]
+                bx = (vertices[j, 0] * unit_scale - ox) * g
+                by = (vertices[j, 1] * unit_scale - oy) * g
+                bz = (vertices[j, 2] * unit_scale - oz) * g
+            else:
+                bx, by, bz = fx, fy, fz
             nx += ay * bz - az * by
             ny += az * bx - ax * bz
             nz += ax * by - ay * bx
-            cx += a[0] * frame
-            cy += a[1] * frame
-            cz += a[2] * frame
             perimeter += np.sqrt((bx - ax) ** 2 + (by - ay) ** 2 + (bz - az) ** 2)
         norm = np.sqrt(nx * nx + ny * ny + nz * nz)
         # back to the frame's units: lengths times 2**fe (in the frame already, or in the
@@ -179,17 +188,17 @@ def _face_kernel(vertices, offsets, corners, ratio, k_frame):
             ux, uy, uz = nx / norm, ny / norm, nz / norm
             unit[f, 0], unit[f, 1], unit[f, 2] = ux, uy, uz
         for i in range(k):
-            p = vertices[corners[s + i]]
-            q = vertices[corners[s + (i + 1) % k]]
-            r = vertices[corners[s + (i - 1 + k) % k]]
-            px, py, pz = p[0] * unit_scale, p[1] * unit_scale, p[2] * unit_scale
+            jp = corners[s + i]
+            jq = corners[s + (i + 1) % k]
+            jr = corners[s + (i - 1 + k) % k]
+            px, py, pz = vertices[jp, 0] * unit_scale, vertices[jp, 1] * unit_scale, vertices[jp, 2] * unit_scale
             # to next, to previous, in the face's scale
-            tx = (q[0] * unit_scale - px) * g
-            ty = (q[1] * unit_scale - py) * g
-            tz = (q[2] * unit_scale - pz) * g
-            wx = (r[0] * unit_scale - px) * g
-            wy = (r[1] * unit_scale - py) * g
-            wz = (r[2] * unit_scale - pz) * g
+            tx = (vertices[jq, 0] * unit_scale - px) * g
+            ty = (vertices[jq, 1] * unit_scale - py) * g
+            tz = (vertices[jq, 2] * unit_scale - pz) * g
+            wx = (vertices[jr, 0] * unit_scale - px) * g
+            wy = (vertices[jr, 1] * unit_scale - py) * g
+            wz = (vertices[jr, 2] * unit_scale - pz) * g
             xx = ty * wz - tz * wy
             xy = tz * wx - tx * wz
             xz = tx * wy - ty * wx

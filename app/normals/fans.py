@@ -94,29 +94,51 @@ def _fans(
     """
     n = corner_vertices.shape[0]
     parent, rel, conflict = new_forest(n)
+    n_faces = face_class.shape[0]
+    triangles = n == 3 * n_faces and _all_triangles(corner_face)
+    # one material, group and smoothing group for the whole mesh (the common case): the
+    # per-face comparisons are all true and need not be gathered
+    plain = smoothing.shape[0] == 0 or (
+        smoothing[0] != SMOOTH_OFF
+        and np.all(material == material[0])
+        and np.all(group == group[0])
+        and np.all(smoothing == smoothing[0])
+    )
     for e in range(use_start.shape[0] - 1):
         s, t = use_start[e], use_start[e + 1]
         for i in range(s, t):
             c1 = use_corners[i]
-            k = face_class[corner_face[c1]]
-            # the partner: the only other use of this class on the edge, found once (i < j)
-            mate = -1
-            count = 0
-            for j in range(s, t):
-                if face_class[corner_face[use_corners[j]]] == k:
-                    count += 1
-                    if j > i and mate < 0:
-                        mate = use_corners[j]
-            if count != 2 or mate < 0:
-                continue
-            c2 = mate
-            f1, f2 = corner_face[c1], corner_face[c2]
-            if f1 == f2:
-                continue
-            if material[f1] != material[f2] or group[f1] != group[f2] or smoothing[f1] != smoothing[f2]:
-                continue
-            if smoothing[f1] == SMOOTH_OFF:
-                continue
+            if t - s == 2:  # the common case: the partner is the other use, if of one class
+                if i > s:
+                    break
+                c2 = use_corners[s + 1]
+                if triangles:  # corner 3 f + i: the face and the next corner are arithmetic
+                    f1, f2 = c1 // 3, c2 // 3
+                else:
+                    f1, f2 = corner_face[c1], corner_face[c2]
+                if f1 == f2 or face_class[f1] != face_class[f2]:
+                    break
+            else:
+                k = face_class[corner_face[c1]]
+                # the partner: the only other use of this class on the edge, found once (i < j)
+                mate = -1
+                count = 0
+                for j in range(s, t):
+                    if face_class[corner_face[use_corners[j]]] == k:
+                        count += 1
+                        if j > i and mate < 0:
+                            mate = use_corners[j]
+                if count != 2 or mate < 0:
+                    continue
+                c2 = mate
+                f1, f2 = corner_face[c1], corner_face[c2]
+                if f1 == f2:
+                    continue
+            if not plain:
+                if material[f1] != material[f2] or group[f1] != group[f2] or smoothing[f1] != smoothing[f2]:
+                    continue
+                if smoothing[f1] == SMOOTH_OFF:
+                    continue
             same_dir = corner_forward[c1] == corner_forward[c2]
             if cos_crease > -2.0 and not (degenerate[f1] or degenerate[f2]):
                 cos = unit[f1, 0] * unit[f2, 0] + unit[f1, 1] * unit[f2, 1] + unit[f1, 2] * unit[f2, 2]
@@ -124,7 +146,11 @@ def _fans(
                     cos = -cos
                 if cos < cos_crease:
                     continue
-            n1, n2 = corner_next[c1], corner_next[c2]
+            if triangles:
+                n1 = c1 - 2 if c1 % 3 == 2 else c1 + 1
+                n2 = c2 - 2 if c2 % 3 == 2 else c2 + 1
+            else:
+                n1, n2 = corner_next[c1], corner_next[c2]
             if same_dir:  # both run a -> b: corners at a are c1, c2; at b, n1, n2
                 union(parent, rel, conflict, c1, c2, 1)
                 union(parent, rel, conflict, n1, n2, 1)
@@ -133,6 +159,15 @@ def _fans(
                 union(parent, rel, conflict, n1, c2, 0)
     root, parity = flatten(parent, rel)
     return root, parity, conflict
+
+
+@njit(cache=True, nogil=True)
+def _all_triangles(corner_face):
+    """Every face has three corners: corner c belongs to face c // 3."""
+    for c in range(corner_face.shape[0]):
+        if corner_face[c] != c // 3:
+            return False
+    return True
 
 
 def corner_weights(mesh: PolygonMesh, fn: FaceNormals, weights: Weights) -> np.ndarray:
