@@ -83,11 +83,24 @@ def compute_normals(
     weights = Weights(weights)
     sharp_corners = SharpCorners(sharp_corners)
     fn = face_normals(mesh)
+    t1 = time.perf_counter()
     edges = edge_table(mesh)
+    t2 = time.perf_counter()
     good = good_neighbour_edges(mesh, edges)
+    t3 = time.perf_counter()
     classes = equivalence_classes(mesh, edges, good, fn)
+    t4 = time.perf_counter()
     fans = corner_normals(mesh, edges, fn, classes, weights, crease_deg, sharp_corners)
-    seconds = time.perf_counter() - t0
+    t5 = time.perf_counter()
+    seconds = t5 - t0
+    # wall seconds of each step (pass 2 is the edge table, the good-neighbour rule, the classes)
+    pass_seconds = {
+        "face_normals": t1 - t0,
+        "edge_table": t2 - t1,
+        "good_neighbours": t3 - t2,
+        "classes": t4 - t3,
+        "fans": t5 - t4,
+    }
 
     face_normal = fn.unit * classes.face_sign[:, None]
     stats = {
@@ -112,6 +125,7 @@ def compute_normals(
         "crease_deg": crease_deg,
         "sharp_corners": sharp_corners.value,
         "seconds": seconds,
+        "pass_seconds": pass_seconds,
     }
     return NormalsResult(
         face_normal=face_normal,

@@ -112,11 +112,12 @@ def _edge_kernel(a, b, n_vertices):
                 order[j + 1] = c
                 key[j + 1] = k
         else:
-            idx = np.argsort(key[s:e], kind="mergesort")
-            seg = order[s:e][idx]
-            segk = key[s:e][idx]
-            order[s:e] = seg
-            key[s:e] = segk
+            idx = stable_argsort(key[s:e])
+            seg = order[s:e].copy()
+            segk = key[s:e].copy()
+            for i in range(e - s):
+                order[s + i] = seg[idx[i]]
+                key[s + i] = segk[idx[i]]
     corner_edge = np.full(n, -1, np.int64)
     starts = np.empty(m + 1, np.int64)
     verts = np.empty((m, 2), np.int64)
@@ -137,6 +138,41 @@ def _edge_kernel(a, b, n_vertices):
     for e in range(n_edges):
         uses[e] = starts[e + 1] - starts[e]
     return corner_edge, forward, order, starts[: n_edges + 1].copy(), uses, verts[:n_edges].copy()
+
+
+@njit(cache=True, nogil=True)
+def stable_argsort(keys):
+    """(n,) int64: a stable argsort of (n,) int64 keys, by a bottom-up merge sort. Written
+    out rather than numba's ``np.argsort`` (two sort kinds, each a compiled specialisation):
+    the engine's cold first call went from 7.8 to 7.0 s of CPU with it."""
+    n = keys.shape[0]
+    idx = np.arange(n)
+    tmp = np.empty(n, np.int64)
+    width = 1
+    while width < n:
+        for lo in range(0, n, 2 * width):
+            mid = min(lo + width, n)
+            hi = min(lo + 2 * width, n)
+            i, j, k = lo, mid, lo
+            while i < mid and j < hi:
+                if keys[idx[j]] < keys[idx[i]]:
+                    tmp[k] = idx[j]
+                    j += 1
+                else:
+                    tmp[k] = idx[i]
+                    i += 1
+                k += 1
+            while i < mid:
+                tmp[k] = idx[i]
+                i += 1
+                k += 1
+            while j < hi:
+                tmp[k] = idx[j]
+                j += 1
+                k += 1
+        idx, tmp = tmp, idx
+        width *= 2
+    return idx
 
 
 def two_use_edges(edges: EdgeTable):
@@ -236,7 +272,7 @@ def _good_kernel(face_offsets, corner_edge, uses, use_start, use_corners, corner
                         repeated[i] = True
                         repeated[j] = True
         else:
-            idx = np.argsort(partner[s:e]) + s
+            idx = stable_argsort(partner[s:e]) + s
             for t in range(idx.shape[0] - 1):
                 if partner[idx[t]] >= 0 and partner[idx[t]] == partner[idx[t + 1]]:
                     repeated[idx[t]] = True
