@@ -99,20 +99,29 @@ print(time.perf_counter() - t)
 """
 
 
-def _timed_process(cmd: list[str]) -> tuple[float, float]:
-    """Wall seconds and peak resident memory (MiB) of a child process."""
-    import os
+#: Runs the measured command as its child and prints that child's peak resident memory (KiB).
+#: A child forked straight from the benchmark would inherit the benchmark's own high-water
+#: mark (Linux keeps the larger of the two across exec), so the command is started from this
+#: small launcher instead.
+_LAUNCHER = """
+import resource, subprocess, sys
+p = subprocess.run(sys.argv[1:], stdout=subprocess.DEVNULL)
+print(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)
+sys.exit(p.returncode)
+"""
 
+
+def _timed_process(cmd: list[str]) -> tuple[float, float]:
+    """Wall seconds and peak resident memory (MiB) of a child process (the wall time includes
+    the launcher's start, about 20 ms)."""
     t0 = time.perf_counter()
     with tempfile.TemporaryFile() as err:
-        proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=err)
-        _, status, usage = os.wait4(proc.pid, 0)
+        proc = subprocess.run([sys.executable, "-c", _LAUNCHER, *cmd], stdout=subprocess.PIPE, stderr=err)
         wall = time.perf_counter() - t0
-        proc.returncode = os.waitstatus_to_exitcode(status)
         if proc.returncode != 0:
             err.seek(0)
             raise RuntimeError(f"{' '.join(cmd)} failed:\n{err.read().decode(errors='replace')}")
-    return wall, usage.ru_maxrss / 1024.0
+    return wall, int(proc.stdout.split()[-1]) / 1024.0
 
 
 def _peer_calls(vertices, faces) -> dict:
