@@ -31,6 +31,8 @@ in vec3 f_v2;    // l0 b20
 uniform vec3 u_eye;
 const float OCCLUSION_FADE = 0.1;  // app/interpolation.py OCCLUSION_FADE
 #include "outputs.glsl"
+#include "texture.glsl"
+#include "environment.glsl"
 void main() {
 #if MODE != MODE_FLAT && defined(QUAD)
     vec2 uv = clamp(inverse_bilinear(f_plane, vec2(0.0), f_q12.xy, f_q12.zw, f_q3), 0.0, 1.0);
@@ -89,7 +91,12 @@ void main() {
 #if MODE != MODE_GOURAUD
     // two-sided lighting: primitives are emitted in the winding of their normals, so the
     // back face is the side the normals point away from
-    vec3 color = shade(gl_FrontFacing ? n : -n, normalize(u_eye - f_world));
+    vec3 color = shade_albedo(gl_FrontFacing ? n : -n, normalize(u_eye - f_world), ALBEDO);
+#elif defined(TEXTURED)
+    color *= TEXEL;  // gouraud: the corners' colours modulated, as fixed-function GL did
+#endif
+#ifdef ENVIRONMENT
+    color = environment(color, gl_FrontFacing ? n : -n, normalize(u_eye - f_world), ALBEDO);
 #endif
     write_outputs(color, n, f_world);
 }

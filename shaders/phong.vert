@@ -12,9 +12,16 @@ uniform mat4 u_model;
 out vec3 g_world;
 out vec3 g_normal;        // object space
 out vec3 g_edge;          // object space
+#ifdef TEXTURED
+in vec2 in_uv;            // the corner's texture coordinate (shaders/texture.glsl)
+out vec2 g_uv;
+#endif
 void main() {
     g_world = (u_model * vec4(in_position, 1.0)).xyz;
     g_normal = in_normal;
     g_edge = in_edge;     // unused (and dropped by the linker) but in the quadratic mode
+#ifdef TEXTURED
+    g_uv = in_uv;
+#endif
     gl_Position = u_mvp * vec4(in_position, 1.0);
 }

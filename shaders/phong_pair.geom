@@ -23,6 +23,7 @@ vec3 n[4];
 
 void put(int i, vec2 lambda, vec3 v1, vec3 v2) {
     f_world = g_world[i];
+    PASS_UV(i);
 #if MODE != MODE_FLAT
     f_normal = n[i];
 #endif

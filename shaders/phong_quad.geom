@@ -14,6 +14,7 @@ in vec3 g_edge[];              // object space, corner k -> k + 1
 uniform mat3 u_normal_matrix;
 uniform vec3 u_eye;
 out vec3 f_world;
+#include "texcoord_io.glsl"
 #if MODE == MODE_FLAT
 flat out vec3 f_face;
 #else
@@ -59,6 +60,7 @@ void main() {
     for (int s = 0; s < 4; ++s) {
         int i = strip[s];
         f_world = p[i];
+        PASS_UV(i);
 #if MODE == MODE_FLAT
         f_face = face;
 #else

@@ -23,6 +23,7 @@ vec3 b[3];
 
 void emit(int i, vec3 face_or_side) {
     f_world = g_world[i];
+    PASS_UV(i);
 #if MODE == MODE_FLAT
     if (i == 2) f_face = face_or_side;  // the provoking vertex (last-vertex convention)
 #else

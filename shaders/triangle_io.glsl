@@ -19,3 +19,4 @@ out vec2 f_lambda;             // barycentric coordinates of corners 1 and 2
 out vec3 f_v1;                 // l0 b01 + l2 b12
 out vec3 f_v2;                 // l0 b20
 #endif
+#include "texcoord_io.glsl"

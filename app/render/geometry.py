@@ -25,6 +25,7 @@ import numpy as np
 from app.mesh import PolygonMesh
 from app.meshio import fan_triangles
 from app.normals import oriented_faces
+from app.render.materials import primitive_uv
 from app.render.pairs import pair_triangles
 
 PAIR_NEXT = np.array([1, 2, 0, 1])  # the corner each pair corner's edge vector points to
@@ -52,6 +53,9 @@ class ShadingGeometry:
     plain: np.ndarray
     centre: np.ndarray
     radius: float
+    #: (M k, 2) float32 texture coordinates of each primitive array's corners, where the
+    #: mesh has them (PolygonMesh.corner_uv), else None; drawn as the in_uv attribute
+    uv: dict | None = None
 
     @property
     def scale(self) -> float:
@@ -127,9 +131,14 @@ def shading_geometry(
     plain[..., 3:] = corner_normal[tri]
     plain = plain.reshape(-1, 6)
     if pairs:
-        paired, as_triangles = pair_triangles(as_triangles, mesh.corner_vertices, corner_normal)
+        agree = corner_normal if mesh.corner_uv is None else np.hstack([corner_normal, mesh.corner_uv])  # across B C
+        paired, as_triangles = pair_triangles(as_triangles, mesh.corner_vertices, agree)
     else:
         paired = np.zeros((0, 4), dtype=as_triangles.dtype)
+    uv = None
+    if mesh.corner_uv is not None:  # texture coordinates, per corner like the normals
+        uv = {k: primitive_uv(mesh.corner_uv, c) for k, c in
+              (("tri", as_triangles), ("pair", paired), ("quad", quads), ("plain", tri))}  # fmt: skip
     return ShadingGeometry(
         triangles=_primitive_vertices(p, corner_normal, as_triangles),
         pairs=_primitive_vertices(p, corner_normal, paired, PAIR_NEXT),
@@ -137,4 +146,5 @@ def shading_geometry(
         plain=plain,
         centre=centre,
         radius=radius,
+        uv=uv,
     )

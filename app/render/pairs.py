@@ -25,7 +25,8 @@ def pair_triangles(tri: np.ndarray, vertex: np.ndarray, normal: np.ndarray) -> t
 
     tri : (T, 3) corner ids, each triangle in its drawn winding
     vertex : (C,) vertex id of each corner (one position per vertex id)
-    normal : (C, 3) normal of each corner
+    normal : (C, 3) normal of each corner (or (C, k): more attributes that must agree
+        across the shared edge, the texture coordinates appended)
     Returns (pairs (P, 4) corner ids A B C D, with (A, B, C) one triangle in its winding
     and (C, B, D) the other; singles (S, 3) corner ids), 2 P + S = T.
     """
@@ -51,7 +52,7 @@ def _neighbours(tri: np.ndarray, vertex: np.ndarray, normal: np.ndarray) -> tupl
     this one, or -1; (T, 3) that edge's index in the other triangle.
 
     The edge must be used by exactly these two triangles, in opposite directions (their
-    windings agree across it), and both corners must carry the same normal in both.
+    windings agree across it), and both corners must carry the same normal in both (and the same texture coordinate).
     The normals engine's edge table, over the triangles' corner-edges, finds them."""
     t_count = len(tri)
     u = vertex[tri].astype(np.int64).ravel()  # corner-edge e = 3 t + k: corner k -> k+1 of t
@@ -78,7 +79,7 @@ def _link(tri, vertex, normal, e1, e2, partner, partner_edge):
         if vertex[ca] != vertex[cb1]:
             continue  # the same direction: the windings disagree across it
         same = True
-        for d in range(3):
+        for d in range(normal.shape[1]):
             if normal[ca, d] != normal[cb1, d] or normal[ca1, d] != normal[cb, d]:
                 same = False
         if same:

@@ -54,6 +54,7 @@ class Scene:
         ):
             if len(data):
                 self.buffers[primitive] = ctx.buffer(data.tobytes())
+        self.uv_buffers = {k: ctx.buffer(v.tobytes()) for k, v in (geometry.uv or {}).items() if len(v)}
         self._vaos = {}
 
     def vertex_array(self, primitive: str, prog):
@@ -65,13 +66,17 @@ class Scene:
             # attributes a program does not use (flat shading needs no edges) are skipped
             layout = " ".join("3f" if n in prog else "3x4" for n in names)
             content = [(self.buffers[primitive], layout, *[n for n in names if n in prog])]
+            if "in_uv" in prog:  # a textured program (app/render/materials.py)
+                if primitive not in self.uv_buffers:
+                    raise PhongError("a textured draw needs texture coordinates, and the mesh has none")
+                content.append((self.uv_buffers[primitive], "2f", "in_uv"))
             self._vaos[key] = prog.ctx.vertex_array(prog, content)
         return self._vaos[key]
 
     def release(self):
         for vao in self._vaos.values():
             vao.release()
-        for b in self.buffers.values():
+        for b in (*self.buffers.values(), *self.uv_buffers.values()):
             b.release()
 
 
@@ -96,16 +101,18 @@ class Renderer:
         self._programs = {}
         self._targets = {}
 
-    def program(self, primitive: str, mode: str, aovs: tuple[str, ...] = AOVS):
+    def program(self, primitive: str, mode: str, aovs: tuple[str, ...] = AOVS, extra: dict | None = None):
         """The program drawing ``primitive`` ("tri", "pair", "quad" or "plain") in ``mode``,
-        writing ``aovs`` to attachments 0, 1, ... in that order."""
-        key = (primitive, mode if primitive != "plain" else "linear", self.occluded, aovs)
+        writing ``aovs`` to attachments 0, 1, ... in that order; ``extra``: more defines
+        (a Material's TEXTURED, ENVIRONMENT)."""
+        extra = extra or {}
+        key = (primitive, mode if primitive != "plain" else "linear", self.occluded, aovs, tuple(sorted(extra.items())))
         if key not in self._programs:
             outputs = {f"OUT_{name.upper()}": str(i) for i, name in enumerate(aovs)}
             if primitive == "plain":
                 prog = program(self.ctx, "plain.vert", "plain.frag", defines=outputs)
             else:
-                defines = {"MODE": str(MODES.index(mode)), **outputs}
+                defines = {"MODE": str(MODES.index(mode)), **outputs, **extra}
                 if primitive == "quad":
                     defines["QUAD"] = "1"
                 if self.occluded == "linear":
@@ -119,7 +126,14 @@ class Renderer:
 
     # ------------------------------------------------------------------ drawing
     def draw(
-        self, scene: Scene, camera: Camera, mode: str, rig: Rig, pipeline: str = "phong", aovs: tuple[str, ...] = AOVS
+        self,
+        scene: Scene,
+        camera: Camera,
+        mode: str,
+        rig: Rig,
+        pipeline: str = "phong",
+        aovs: tuple[str, ...] = AOVS,
+        material=None,
     ) -> None:
         """Draw into the bound framebuffer (depth test on, no culling: both sides are lit),
         writing ``aovs`` to its attachments 0, 1, ... in that order.
@@ -127,6 +141,7 @@ class Renderer:
         pipeline "phong" draws triangles, triangle pairs and quads through the geometry
         shaders; "plain" draws every face fanned into triangles with the cheapest
         per-fragment linear Phong (no geometry shader), the baseline of the render benchmark.
+        ``material`` (app/render/materials.py Material): a texture and an environment map.
         """
         import moderngl
 
@@ -156,11 +171,16 @@ class Renderer:
             "u_shininess": float(rig.shininess),
             "u_exposure": float(rig.exposure),
         }
+        extra = material.defines() if material is not None else {}
+        if extra:
+            if pipeline == "plain":
+                raise PhongError("the plain pipeline draws no textures or environments")
+            uniforms.update(material.bind(ctx))
         kinds = ["plain"] if pipeline == "plain" else ["tri", "pair", "quad"]
         for primitive in kinds:
             if primitive not in scene.buffers:
                 continue
-            prog = self.program(primitive, mode, aovs)
+            prog = self.program(primitive, mode, aovs, extra)
             set_uniforms(prog, uniforms)
             vao = scene.vertex_array(primitive, prog)
             vao.render(moderngl.LINES_ADJACENCY if primitive in ("pair", "quad") else moderngl.TRIANGLES)
@@ -238,14 +258,16 @@ class Renderer:
         samples: int = 1,
         pipeline: str = "phong",
         aovs: tuple[str, ...] = AOVS,
+        material=None,
     ) -> Frame:
         """Render offscreen and read the images of ``aovs`` back (the others are None)."""
         rig = rig or Rig()
         aovs = check_aovs(aovs)
-        resolve = self.render_to(scene, camera, mode, size, rig, samples, pipeline, aovs=aovs)
+        resolve = self.render_to(scene, camera, mode, size, rig, samples, pipeline, aovs=aovs, material=material)
         return self._read(resolve, size, rig, scene.geometry, aovs)
 
-    def render_to(self, scene, camera, mode, size, rig, samples=1, pipeline="phong", tag="", overlay=None, aovs=AOVS):
+    def render_to(self, scene, camera, mode, size, rig, samples=1, pipeline="phong", tag="", overlay=None, aovs=AOVS,
+                  material=None):  # fmt: skip
         """Render into the cached offscreen target ``tag`` and resolve it on the GPU; the
         single-sample framebuffer with one attachment per AOV in ``aovs`` (beauty
         premultiplied by coverage; normal; position), in that order.
@@ -260,7 +282,7 @@ class Renderer:
             # the surface is seen at a grazing angle.
             self.ctx.polygon_offset = OVERLAY_POLYGON_OFFSET
         try:
-            self.draw(scene, camera, mode, rig, pipeline, aovs)
+            self.draw(scene, camera, mode, rig, pipeline, aovs, material)
         finally:
             self.ctx.polygon_offset = (0.0, 0.0)
         if overlay is not None:
