@@ -36,6 +36,7 @@ KEYS_HELP = """keys:
   w      wireframe overlay                n    normal whiskers at the corners
   r      auto-rotate                      f    frame the mesh
   p      save a screenshot (PNG)          o    open the next mesh in the folder
+  t      toggle the texture               e    toggle the environment (default: built in)
   h      this help                        esc  quit
 mouse: drag orbits (arcball), right- or shift-drag pans, wheel zooms; drop a file to open it"""
 
@@ -60,6 +61,9 @@ def add_parser(sub) -> None:
         default=None,
         help="the file's normals or the normals engine's (default: the file's when it has them)",
     )
+    from app.render.materials import add_material_arguments
+
+    add_material_arguments(p)
     p.add_argument("--keys", default="", metavar='"s d"', help="key presses to replay first (space-separated; "
                    "names: space, esc, 1-4, letters, drop:PATH; default none)")  # fmt: skip
     p.add_argument(
@@ -105,7 +109,7 @@ def turn(basis: np.ndarray, q: np.ndarray) -> np.ndarray:
 class Viewer:
     """The window's state and its frame; keys and mouse change the state."""
 
-    def __init__(self, window, size, mesh_path, mode, view, samples, normals_source, up="y"):
+    def __init__(self, window, size, mesh_path, mode, view, samples, normals_source, up="y", materials=None):
         import moderngl
 
         from app.render.camera import orbit_basis
@@ -137,6 +141,9 @@ class Viewer:
         self.frame_ms = 0.0
         self.shots = 0
         self.drag = None
+        self.materials = materials  # the command's --texture ... arguments (app/render/materials.py)
+        self.textured = materials is not None and materials.texture is not None
+        self.environment = materials is not None and materials.environment is not None
         self.load(mesh_path)
 
     # ------------------------------------------------------------------ mesh
@@ -148,6 +155,9 @@ class Viewer:
 
         try:
             mesh = load_mesh_reporting(path)
+            if self.materials is not None and self.materials.texture is not None and mesh.corner_uv is None:
+                raise PhongError(f"{mesh.source}: --texture needs texture coordinates and the mesh has none "
+                                 "(OBJ vt, PLY s t / u v, glTF TEXCOORD_0)")  # fmt: skip
             normals, signs = mesh_normals(mesh, self.normals_source)
             geometry = shading_geometry(mesh, normals, signs)
         except PhongError as exc:
@@ -168,6 +178,7 @@ class Viewer:
         self.overlay_buffers = self._overlays(mesh, normals, geometry)
         self.overlay_vaos = {k: self.ctx.vertex_array(self.lines, [(v, "3f", "in_position")])
                              for k, v in self.overlay_buffers.items()}  # fmt: skip
+        self._material = None
         print(f"loaded {self.mesh_path} ({mesh.n_faces} faces)", flush=True)
         return True
 
@@ -215,12 +226,13 @@ class Viewer:
         overlay = self._draw_overlays if (self.wire or self.whiskers) else None
         two = self.split or self.diff
         left_mode, right_mode = ("linear", "quadratic") if two else (self.mode, self.mode)
+        material = self.material()
         left = self.renderer.render_to(self.scene, camera, left_mode, size, rig, self.samples, tag="left",
-                                       overlay=overlay, aovs=VIEWER_AOVS)  # fmt: skip
+                                       overlay=overlay, aovs=VIEWER_AOVS, material=material)  # fmt: skip
         right = left
         if two:
             right = self.renderer.render_to(self.scene, camera, right_mode, size, rig, self.samples, tag="right",
-                                            overlay=overlay, aovs=VIEWER_AOVS)  # fmt: skip
+                                            overlay=overlay, aovs=VIEWER_AOVS, material=material)  # fmt: skip
         if self.display is None or self.display.size != tuple(size):
             self.display = ctx.framebuffer(color_attachments=[ctx.texture(size, 4)])
         self.display.use()
@@ -244,7 +256,8 @@ class Viewer:
 
         shown = "split linear | quadratic" if self.split else (f"diff 0-{DIFF_MAX_DEG:.0f} deg" if self.diff
                                                                else self.mode)  # fmt: skip
-        extras = " ".join(n for n, on in (("wire", self.wire), ("whiskers", self.whiskers), ("rotate", self.rotate))
+        extras = " ".join(n for n, on in (("wire", self.wire), ("whiskers", self.whiskers), ("rotate", self.rotate),
+                                          ("textured", self.textured), ("environment", self.environment))
                           if on)  # fmt: skip
         title = (f"phong-revisited - {shown} - {self.mesh_path.name} - {self.mesh.n_faces} faces - "
                  f"{self.frame_ms:.1f} ms {extras}")  # fmt: skip
@@ -296,11 +309,40 @@ class Viewer:
             self.open_next()
         elif name == "h":
             print(KEYS_HELP, flush=True)
+        elif name in ("t", "e"):
+            self.toggle_material(name)
         elif name.startswith("drop:"):
             self.load(name[5:])
         else:
             print(f"phong-revisited: unknown key {name!r} (h lists the keys)", file=sys.stderr, flush=True)
         return True
+
+    def material(self):
+        """The Material of this frame (textures on while toggled on and available), or None."""
+        from app.render.materials import Material
+
+        m = self.materials
+        texture = m.texture_for(self.mesh) if (m and self.textured) else None
+        environment = m.environment if (m and self.environment) else None
+        if texture is None and environment is None:
+            return None
+        key = (id(texture), id(environment))
+        if self._material is None or self._material[0] != key:
+            self._material = (key, Material(texture=texture, environment=environment, reflectivity=m.reflectivity))
+        return self._material[1]
+
+    def toggle_material(self, name: str) -> None:
+        """t: the texture (--texture, or the mesh's own); e: the environment (--environment, or the default)."""
+        if name == "t":
+            self.textured = not self.textured
+            if self.textured and (self.materials is None or self.materials.texture_for(self.mesh) is None):
+                print(f"phong-revisited: no texture for {self.mesh_path.name} (give --texture with a mesh that has "
+                      "texture coordinates)", file=sys.stderr, flush=True)  # fmt: skip
+                self.textured = False
+        else:
+            self.environment = not self.environment
+            if self.environment and self.materials is not None and self.materials.environment is None:
+                self.materials.environment = self.materials.default_environment()
 
     def open_next(self):
         from app.meshio import READERS
@@ -330,18 +372,55 @@ class Viewer:
         return glfw.get_window_size(self.window)
 
 
+class ViewerMaterials:
+    """The viewer's --texture, --environment and --reflectivity, checked when the viewer
+    starts; the texture is used on meshes with texture coordinates (the mesh's own
+    texture, from a GLB, where no --texture is given)."""
+
+    def __init__(self, args):
+        from app.render.materials import DEFAULT_REFLECTIVITY, Texture, environment_texture, read_linear
+
+        self.filter = args.texture_filter
+        self.texture = None
+        if args.texture is not None:
+            self.texture = Texture(read_linear(args.texture, "--texture"), filter=self.filter, name=args.texture)
+        self.environment = environment_texture(args.environment) if args.environment is not None else None
+        if args.reflectivity is not None and not 0.0 <= args.reflectivity <= 1.0:
+            raise PhongError(f"--reflectivity {args.reflectivity}: expected a number from 0 to 1")
+        self.reflectivity = DEFAULT_REFLECTIVITY if args.reflectivity is None else args.reflectivity
+        self._own = {}
+
+    def texture_for(self, mesh):
+        from app.render.materials import Texture, to_linear_rgba
+
+        if mesh.corner_uv is None:
+            return None
+        if self.texture is not None:
+            return self.texture
+        if mesh.texture_image is None:
+            return None
+        if id(mesh) not in self._own:
+            self._own = {id(mesh): Texture(to_linear_rgba(mesh.texture_image, True), filter=self.filter)}
+        return self._own[id(mesh)]
+
+    def default_environment(self):
+        from app.render.materials import environment_texture
+
+        return environment_texture("default")
+
+
 def _key_names():
     import glfw
 
     names = {glfw.KEY_SPACE: "space", glfw.KEY_ESCAPE: "esc"}
-    for ch in "12345sdwnrfpoh":
+    for ch in "12345sdwnrfpohte":
         names[getattr(glfw, f"KEY_{ch.upper()}")] = ch
     return names
 
 
 def parse_keys(text: str) -> list[str]:
     keys = text.split()
-    valid = {"space", "esc", "1", "2", "3", "4", "5", *"sdwnrfpoh"}
+    valid = {"space", "esc", "1", "2", "3", "4", "5", *"sdwnrfpohte"}
     for k in keys:
         if k not in valid and not k.startswith("drop:"):
             raise PhongError(f"--keys: unknown key {k!r}, expected one of {' '.join(sorted(valid))} or drop:PATH")
@@ -397,7 +476,7 @@ def run(args) -> int:
     window = open_window(size, "phong-revisited")
     try:
         viewer = Viewer(window, glfw.get_framebuffer_size(window), args.mesh, args.mode, view, args.samples,
-                        args.normals, args.up)  # fmt: skip
+                        args.normals, args.up, ViewerMaterials(args))  # fmt: skip
         _install_callbacks(window, viewer)
         for k in keys:
             if not viewer.key(k):

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -75,6 +76,9 @@ def add_parser(sub) -> None:
     p.add_argument("--ambient", metavar="R,G,B", help=f"ambient light (default {fmt(rig.ambient)})")
     p.add_argument("--background", metavar="R,G,B,A", help="background colour (default 0,0,0,0: transparent)")
     p.add_argument("--exposure", type=float, help=f"multiplier before display encoding (default {rig.exposure:g})")
+    from app.render.materials import add_material_arguments
+
+    add_material_arguments(p)
     p.set_defaults(run=run)
 
 
@@ -206,6 +210,11 @@ def run(args) -> int:
         renderer = Renderer(occluded=args.occluded)
     renderer.check_target(size, args.samples, (args.aov,))
     mesh = load_mesh_reporting(args.mesh)
+    from app.render.materials import material_from_args
+
+    material = material_from_args(args, mesh)
+    if material is not None and scanline:
+        raise PhongError("--texture and --environment: the scanline renderer draws neither; use --renderer gpu")
     normals, signs = mesh_normals(mesh, args.normals, args.weights, args.crease, args.sharp_corners)
     if scanline:
         from app.scanline.polygons import polygon_geometry
@@ -221,9 +230,15 @@ def run(args) -> int:
     camera = orbit(geometry.centre, geometry.radius, az, el, size[0] / size[1], zoom=args.zoom, up=args.up,
                    projection=getattr(args, "projection", "perspective"))  # fmt: skip
     scene = geometry if scanline else renderer.scene(geometry)
-    frame = renderer.render(scene, camera, args.mode, size, rig, samples=args.samples, aovs=(args.aov,))
+    extra = {"material": material} if material is not None else {}
+    frame = renderer.render(scene, camera, args.mode, size, rig, samples=args.samples, aovs=(args.aov,), **extra)
+    if material is not None and material.texture is not None and material.texture.note:
+        print(f"phong-revisited: note: {material.texture.note}", file=sys.stderr)
     image = getattr(frame, args.aov)
     write_image(out, image)
     which = " (scanline)" if scanline else ""
-    print(f"{out}: {args.aov}, {args.mode}{which}, {size[0]}x{size[1]}, {mesh.n_faces} faces")
+    shown = ""
+    if material is not None:
+        shown = ", textured" * (material.texture is not None) + ", environment" * (material.environment is not None)
+    print(f"{out}: {args.aov}, {args.mode}{which}{shown}, {size[0]}x{size[1]}, {mesh.n_faces} faces")
     return 0

@@ -108,7 +108,7 @@ def to_linear_rgba(pixels: np.ndarray, srgb: bool) -> np.ndarray:
     if srgb:
         rgb = srgb_to_linear(np.clip(rgb, 0.0, 1.0))
     if alpha is None:
-        alpha = np.ones(rgb.shape[:2] + (1,), dtype=np.float32)
+        alpha = np.ones((*rgb.shape[:2], 1), dtype=np.float32)
     return np.concatenate([rgb, alpha], axis=2).astype(np.float32)
 
 
@@ -166,7 +166,7 @@ def default_environment(height: int = DEFAULT_ENVIRONMENT_HEIGHT) -> np.ndarray:
     disc = cos_sun > np.cos(np.radians(SUN_RADIUS_DEG))
     rgb = np.where(disc[..., None], np.asarray(SUN_RADIANCE), rgb)
     rgb = rgb.reshape(height, 2, 2 * height, 2, 3).mean(axis=(1, 3))
-    return np.concatenate([rgb, np.ones(rgb.shape[:2] + (1,))], axis=2).astype(np.float32)
+    return np.concatenate([rgb, np.ones((*rgb.shape[:2], 1))], axis=2).astype(np.float32)
 
 
 def sample_bilinear(image: np.ndarray, uv: np.ndarray) -> np.ndarray:
