@@ -107,6 +107,9 @@ def run(args) -> int:
         "ratio_quadratic_to_linear": q_linear[0],
         "ratio_of_medians_quadratic_to_plain_linear": medians["quadratic"] / medians["plain_linear"],
     }
+    from app.render.bench_shading import print_rows, shading_rows
+
+    result["shading"] = shading_rows(renderer, mesh, camera, rig, size, args.rounds)  # issue 13
     if args.json:
         print(json.dumps(result, indent=2))
     else:
@@ -122,6 +125,7 @@ def run(args) -> int:
             f"{result['ratio_of_medians_quadratic_to_plain_linear']:.3f})"
         )
         print(f"  quadratic / linear (same pipeline): {result['ratio_quadratic_to_linear']:.3f}")
+        print_rows(result["shading"])
     return 0
 
 
