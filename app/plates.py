@@ -7,6 +7,8 @@ the table (:mod:`app.normal_error`). Writes, into the output folder:
   reference shaded linearly), and each panel alone, ``plate_a_flat.png`` etc., RGBA;
 * ``fig4.png``; ``normal_error.csv`` and ``normal_error.md``;
 * ``plates.json``: the RMSE of the linear and quadratic panels against the dense one;
+* ``plate_d.png``, ``plate_spot.png``: the same comparison in a reflective environment and
+  with Spot's texture (app/plates_materials.py), their RMSE in plates.json;
 * ``scanline.png`` and ``plates.json``'s ``scanline``: the paper's scan converter against
   the GPU adaptation, and its dependence on the camera's roll (app/scanline/plate.py).
 """
@@ -131,7 +133,7 @@ def run(args) -> int:
     out = Path(args.output)
     make_output_folder(out, "plates folder")
     surfaces = all_surfaces()
-    bar = tqdm(total=4 + 4 * len(surfaces) + 1 + 3 * 2 * 3, unit="step", file=sys.stderr, disable=None, desc="plates")
+    bar = tqdm(total=6 + 4 * len(surfaces) + 1 + 3 * 2 * 3, unit="step", file=sys.stderr, disable=None, desc="plates")
     renderer = Renderer()
     summary = {}
     for name, build in (("plate_a", plate_a), ("plate_b", plate_b)):
@@ -142,6 +144,11 @@ def run(args) -> int:
 
     summary["plate_c"] = render_plate_c(renderer, size, out)
     bar.update(1)
+    from app.plates_materials import render_plate_d, render_plate_spot
+
+    summary["plate_d"] = render_plate_d(renderer, size, out)  # environment mapping (issue 13)
+    summary["plate_spot"] = render_plate_spot(renderer, size, out)  # texture mapping (issue 13)
+    bar.update(2)
     plates_table(renderer, out, progress=bar)
     figure4(out / "fig4.png")
     bar.update(1)
@@ -158,7 +165,7 @@ def run(args) -> int:
         json.dump(summary, fh, indent=2)
         fh.write("\n")
     bar.close()
-    for name in ("plate_a", "plate_b"):
+    for name in ("plate_a", "plate_b", "plate_d", "plate_spot"):
         s = summary[name]
         print(f"{name}: RMSE against the dense reference: linear {s['rmse_linear']:.4f}, "
               f"quadratic {s['rmse_quadratic']:.4f} (flat {s['rmse_flat']:.4f}) over {s['pixels']} pixels")  # fmt: skip

@@ -60,7 +60,9 @@ def test_imports_the_installed_package(installed):
     assert shaders.parent.parent == site and (shaders / "phong.frag").is_file()
     assert mesh.parent.parent.parent == site and mesh.is_file()
     shipped_real = sorted(p.name for p in (site / "app" / "meshes" / "real").iterdir())
-    assert shipped_real == ["SOURCES.md", "suzanne.obj"], "of the real meshes only Suzanne (plates' roll figures)"
+    assert shipped_real == ["SOURCES.md", "spot.obj", "spot_control_mesh.obj", "spot_texture.png", "suzanne.obj"], (
+        "of the real meshes only Suzanne (plates' roll figures) and Spot (plate_spot)"
+    )
     assert (site / "app" / "meshes" / "dense" / "stanford-bunny.obj").is_file(), "plates needs the dense scans"
 
 
