@@ -69,6 +69,20 @@ def render_material_plate(renderer, name, coarse, dense, material, view, size, o
     return summary
 
 
+def render_frame(renderer, model, material, view, size, mode, samples=4):
+    """One panel: ``model`` (mesh, corner normals, face signs) framed alone in ``mode``."""
+    from app.render.camera import orbit
+    from app.render.geometry import shading_geometry
+
+    scene = renderer.scene(shading_geometry(*model))
+    g = scene.geometry
+    try:
+        camera = orbit(g.centre, g.radius, *view, size[0] / size[1])
+        return renderer.render(scene, camera, mode, size, samples=samples, material=material)
+    finally:
+        scene.release()
+
+
 def plate_d_inputs():
     """(coarse, dense) of Plate A as (mesh, corner normals, face signs)."""
     from app.models import plate_a

@@ -46,7 +46,28 @@ def zigzag_scene(renderer, mode):
     return render(renderer, mesh, normals, mode, size=SIZE, view=(20, 35), samples=4)
 
 
+def zigzag_environment(renderer, mode):
+    """Plate D's model and material (issue 13) at the test size."""
+    from app.plates_materials import PLATE_D_REFLECTIVITY, PLATE_D_VIEW, plate_d_inputs, render_frame
+    from app.render.materials import Material, environment_texture
+
+    material = Material(environment=environment_texture("default"), reflectivity=PLATE_D_REFLECTIVITY)
+    return render_frame(renderer, plate_d_inputs()[0], material, PLATE_D_VIEW, SIZE, mode)
+
+
+def spot_textured(renderer, mode):
+    """Plate Spot's coarse model with its texture (issue 13) at the test size."""
+    from app.plates_materials import SPOT_VIEW, render_frame, spot_inputs
+    from app.render.materials import Material, Texture, read_linear
+
+    coarse, _, texture = spot_inputs()
+    material = Material(texture=Texture(read_linear(texture, "texture"), filter="anisotropic"))
+    return render_frame(renderer, coarse, material, SPOT_VIEW, SIZE, mode)
+
+
 SCENES = {f"suzanne_{m}": (suzanne, m) for m in ("flat", "gouraud", "linear", "quadratic")}
+SCENES.update({f"zigzag_environment_{m}": (zigzag_environment, m) for m in ("linear", "quadratic")})
+SCENES.update({f"spot_textured_{m}": (spot_textured, m) for m in ("linear", "quadratic")})
 SCENES.update({f"zigzag_{m}": (zigzag_scene, m) for m in ("linear", "quadratic")})
 
 

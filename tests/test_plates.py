@@ -79,6 +79,21 @@ def test_quadratic_panels_are_closer_to_the_dense_reference(plates_run):
         assert s["rmse_quadratic"] < s["rmse_linear"], (plate, s)
 
 
+def test_plates_d_and_spot_are_written_with_their_rmse(plates_run):
+    """Issue 13: plate_d (environment) and plate_spot (texture), each panel and the grid;
+    in the environment quadratic interpolation is closer to the dense model than linear."""
+    out, _ = plates_run
+    summary = json.loads((out / "plates.json").read_text())
+    for plate in ("plate_d", "plate_spot"):
+        assert (out / f"{plate}.png").exists()
+        for panel in ("flat", "linear", "quadratic", "dense"):
+            assert (out / f"{plate}_{panel}.png").exists()
+        s = summary[plate]
+        assert s["pixels"] > 1000 and all(s[f"rmse_{p}"] > 0 for p in ("flat", "linear", "quadratic")), s
+    assert summary["plate_d"]["rmse_quadratic"] < summary["plate_d"]["rmse_linear"]
+    assert summary["plate_spot"]["coarse_faces"] == 180
+
+
 def test_committed_models_are_what_the_code_makes(tmp_path):
     write_models(tmp_path)
     for name in MODEL_FILES:

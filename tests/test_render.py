@@ -269,6 +269,11 @@ def test_bench_render_reports_each_mode_and_paired_ratios():
     lo, hi = r["ratio_quadratic_to_plain_linear_iqr"]
     assert 0 < lo <= r["ratio_quadratic_to_plain_linear"] <= hi
     assert r["rounds"] == 4 and 0.2 < r["coverage"] < 0.8
+    from app.render.bench_shading import ROWS
+
+    assert [row["name"] for row in r["shading"]] == list(ROWS)  # issue 13: the shading rows
+    for row in r["shading"]:
+        assert row["ms"]["linear"] > 0 and row["ms"]["quadratic"] > 0 and row["ratio_quadratic_to_linear"] > 0
 
 
 @pytest.mark.parametrize(("scale", "offset"), [(1e100, 0.0), (1e-100, 0.0), (1e-3, 4.5e6), (1.0, -3.1e7)])

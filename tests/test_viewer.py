@@ -233,3 +233,19 @@ def test_mouse_zoom_and_resize_in_a_real_window(display, tmp_path):
                        capture_output=True, text=True, env=env, cwd=ROOT, timeout=120)  # fmt: skip
     assert p.returncode == 0, p.stdout + p.stderr
     assert "mouse, zoom and resize: ok" in p.stdout
+
+
+def test_t_toggles_the_texture_and_e_the_environment(display, tmp_path):
+    """Spot with --texture: t turns the texture off (the untextured image), t again on; e
+    adds the default environment, e again removes it."""
+    spot = REAL_MESHES / "spot.obj"
+    texture = ["--texture", str(REAL_MESHES / "spot_texture.png")]
+    textured, _ = view(display, tmp_path, *texture, mesh=spot, name="a.png")
+    plain, _ = view(display, tmp_path, mesh=spot, name="b.png")
+    off, _ = view(display, tmp_path, *texture, "--keys", "t", mesh=spot, name="c.png")
+    back, _ = view(display, tmp_path, *texture, "--keys", "t t", mesh=spot, name="d.png")
+    env, _ = view(display, tmp_path, *texture, "--keys", "e", mesh=spot, name="e.png")
+    no_env, _ = view(display, tmp_path, *texture, "--keys", "e e", mesh=spot, name="f.png")
+    assert mad(textured, plain) > 0.01
+    assert mad(off, plain) < 1e-3 and mad(back, textured) < 1e-3
+    assert mad(env, textured) > 0.01 and mad(no_env, textured) < 1e-3
