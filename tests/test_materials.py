@@ -87,7 +87,7 @@ def test_a_checker_lands_where_the_closed_form_says(renderer, as_quad):
 def test_an_8_bit_texture_is_decoded_from_srgb_before_lighting(renderer, tmp_path, code):
     """A flat texture of code value c, lit to exactly 1, comes back as
     encode(srgb_decode(c)): not c (that would be a 2.2-power decode, matching the encode)
-    and not encode(c) (no decode). At c = 10 the three differ by 8 and 47 code values."""
+    and not encode(c) (no decode). At c = 10 the three are 18.3, 10 and 58.5."""
     path = tmp_path / "flat.png"
     write_image(path, np.full((8, 8, 3), code / 255.0))
     tex = M.Texture(M.read_linear(path, "--texture"), filter="linear")

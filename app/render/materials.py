@@ -8,7 +8,7 @@ files with integer samples (8- or 16-bit PNG, JPEG, TIFF, a GLB's embedded textu
 sRGB-encoded values: they are decoded here with the exact sRGB curve (IEC 61966-2-1) to
 linear before they go to the GPU as half floats, so filtering and mipmaps average light,
 not code values. Float files (EXR, HDR) hold linear values and are taken as they are.
-A texel c lit to exactly 1 therefore comes back as encode(srgb_decode(c)), within 8/255
+A texel c lit to exactly 1 therefore comes back as encode(srgb_decode(c)), within 9/255
 of c (the two curves differ most near black), not c itself.
 
 The texture modulates the diffuse albedo (albedo = --diffuse x texel); its alpha is ignored.
