@@ -9,6 +9,8 @@ the table (:mod:`app.normal_error`). Writes, into the output folder:
 * ``fig4.png``; ``normal_error.csv``, ``geometry_error.csv`` and ``normal_error.md``;
 * ``plates.json``: the RMSE of the panels against the dense one, and each panel's silhouette
   mismatch (pixels covered by it or by the dense panel but not both, over the dense panel's);
+* ``plate_d.png``, ``plate_spot.png``: the same comparison in a reflective environment and
+  with Spot's texture (app/plates_materials.py), their RMSE in plates.json;
 * ``scanline.png`` and ``plates.json``'s ``scanline``: the paper's scan converter against
   the GPU adaptation, and its dependence on the camera's roll (app/scanline/plate.py).
 """
@@ -164,7 +166,7 @@ def run(args) -> int:
     out = Path(args.output)
     make_output_folder(out, "plates folder")
     surfaces = all_surfaces()
-    bar = tqdm(total=4 + 5 * len(surfaces) + 1 + 3 * 2 * 3, unit="step", file=sys.stderr, disable=None, desc="plates")
+    bar = tqdm(total=6 + 5 * len(surfaces) + 1 + 3 * 2 * 3, unit="step", file=sys.stderr, disable=None, desc="plates")
     renderer = Renderer()
     summary = {}
     for name, build in (("plate_a", plate_a), ("plate_b", plate_b)):
@@ -175,6 +177,11 @@ def run(args) -> int:
 
     summary["plate_c"] = render_plate_c(renderer, size, out)
     bar.update(1)
+    from app.plates_materials import render_plate_d, render_plate_spot
+
+    summary["plate_d"] = render_plate_d(renderer, size, out)  # environment mapping (issue 13)
+    summary["plate_spot"] = render_plate_spot(renderer, size, out)  # texture mapping (issue 13)
+    bar.update(2)
     plates_table(renderer, out, progress=bar)
     figure4(out / "fig4.png")
     bar.update(1)
@@ -192,13 +199,14 @@ def run(args) -> int:
         json.dump(summary, fh, indent=2)
         fh.write("\n")
     bar.close()
-    for name in ("plate_a", "plate_b"):
+    for name in ("plate_a", "plate_b", "plate_d", "plate_spot"):
         s = summary[name]
         print(f"{name}: RMSE against the dense reference: linear {s['rmse_linear']:.4f}, "
               f"quadratic {s['rmse_quadratic']:.4f} (flat {s['rmse_flat']:.4f}) over {s['pixels']} pixels")  # fmt: skip
-        print(f"{name}: quadratic + curved geometry: RMSE {s['rmse_curved']:.4f} over {s['pixels_curved']} pixels; "
-              "silhouette mismatch against the dense panel: "
-              + ", ".join(f"{p} {s[f'silhouette_mismatch_{p}']:.4f}" for p in PANELS_MATCHED))  # fmt: skip
+        if "rmse_curved" in s:  # Plates A and B (the material plates are drawn on the flat geometry)
+            print(f"{name}: quadratic + curved geometry: RMSE {s['rmse_curved']:.4f} over {s['pixels_curved']} "
+                  "pixels; silhouette mismatch against the dense panel: "
+                  + ", ".join(f"{p} {s[f'silhouette_mismatch_{p}']:.4f}" for p in PANELS_MATCHED))  # fmt: skip
     print(markdown([r for r in rows if r.faces == "quad" and r.normals == "exact"], factors))
     written = sorted(p.name for p in out.iterdir() if p.suffix in (".png", ".csv", ".md", ".json"))
     print(f"wrote {len(written)} files to {out}/: {', '.join(written)} in {time.perf_counter() - t0:.1f} s")

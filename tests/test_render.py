@@ -287,6 +287,11 @@ def test_bench_render_reports_each_mode_and_paired_ratios(tmp_path):
     assert c["samples"] == 4 and c["aov"] == "beauty" and c["ms"] > 0 and c["ratio_to_quadratic"] > 0
     p = run("bench", "render", "--mesh", tmp_path / "missing.obj")
     assert p.returncode == 2 and "no such file" in p.stderr and "Traceback" not in p.stderr
+    from app.render.bench_shading import ROWS
+
+    assert [row["name"] for row in r["shading"]] == list(ROWS)  # issue 13: the shading rows
+    for row in r["shading"]:
+        assert row["ms"]["linear"] > 0 and row["ms"]["quadratic"] > 0 and row["ratio_quadratic_to_linear"] > 0
 
 
 @pytest.mark.parametrize(("scale", "offset"), [(1e100, 0.0), (1e-100, 0.0), (1e-3, 4.5e6), (1.0, -3.1e7)])

@@ -102,6 +102,7 @@ def load_scene(path: str):
 
 
 def run(args) -> int:
+    from app.render.bench_shading import print_rows
     from app.render.command import parse_size
     from app.render.context import renderer_name
     from app.render.renderer import Renderer
@@ -128,6 +129,7 @@ def run(args) -> int:
     }
     for r in results[1:]:
         r.pop("summary")
+    result["shading"] = shading(renderer, args, size)  # issue 13
     if args.json:
         print(json.dumps(result, indent=2))
         return 0
@@ -142,12 +144,25 @@ def run(args) -> int:
             f"{m['ratio_linear_to_plain']:.3f}"
             + (f"; curved / quadratic {m['ratio_curved_to_quadratic']:.2f}" if "ratio_curved_to_quadratic" in m else "")
         )
+    print_rows(result["shading"])
     c = result["render_command"]
     print(
         f"  render command's frame ({c['samples']}x MSAA, beauty, read back) on {result['meshes'][0]['file']}: "
         f"{c['ms']:.1f} ms, {c['ratio_to_quadratic']:.2f}x the benchmark's quadratic frame"
     )
     return 0
+
+
+def shading(renderer, args, size) -> list[dict]:
+    """The shading rows (app/render/bench_shading.py) on the icosphere of the first scene."""
+    from app.render.bench_shading import shading_rows
+    from app.render.camera import bounding_sphere, orbit
+    from app.render.lights import Rig
+
+    mesh = make_scene(f"icosphere:{args.subdivisions if args.subdivisions is not None else 5}")[0]
+    centre, radius = bounding_sphere(mesh.vertices)
+    camera = orbit(centre, radius, 30, 20, size[0] / size[1])
+    return shading_rows(renderer, mesh, camera, Rig(), size, args.rounds)
 
 
 def load_scene_check(path: str) -> None:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -84,6 +85,9 @@ def add_parser(sub) -> None:
     p.add_argument("--ambient", metavar="R,G,B", help=f"ambient light (default {fmt(rig.ambient)})")
     p.add_argument("--background", metavar="R,G,B,A", help="background colour (default 0,0,0,0: transparent)")
     p.add_argument("--exposure", type=float, help=f"multiplier before display encoding (default {rig.exposure:g})")
+    from app.render.materials import add_material_arguments
+
+    add_material_arguments(p)
     p.set_defaults(run=run)
 
 
@@ -240,6 +244,11 @@ def run(args) -> int:
         renderer.check_geometry(geometry_kind, args.mode)
     renderer.check_target(size, args.samples, (args.aov,))
     mesh = load_mesh_reporting(args.mesh)
+    from app.render.materials import material_from_args
+
+    material = material_from_args(args, mesh)
+    if material is not None and scanline:
+        raise PhongError("--texture and --environment: the scanline renderer draws neither; use --renderer gpu")
     normals, signs = mesh_normals(mesh, args.normals, args.weights, args.crease, args.sharp_corners)
     if scanline:
         from app.scanline.polygons import polygon_geometry
@@ -254,15 +263,22 @@ def run(args) -> int:
         )
     camera = orbit(geometry.centre, geometry.radius, az, el, size[0] / size[1], zoom=args.zoom, up=args.up,
                    projection=getattr(args, "projection", "perspective"))  # fmt: skip
-    if scanline or geometry_kind != "flat":
+    if scanline or geometry_kind != "flat" or material is not None:
         scene = geometry if scanline else renderer.scene(geometry)
         extra = {} if scanline else {"geometry": geometry_kind}
+        if material is not None:
+            extra["material"] = material
         frame = renderer.render(scene, camera, args.mode, size, rig, samples=args.samples, aovs=(args.aov,), **extra)
         image = getattr(frame, args.aov)
     else:
         scene = renderer.scene(geometry)
         image = render_image(renderer, scene, camera, args.mode, size, rig, args.samples, args.aov, out.suffix)
+    if material is not None and material.texture is not None and material.texture.note:
+        print(f"phong-revisited: note: {material.texture.note}", file=sys.stderr)
     write_image(out, image)
     which = " (scanline)" if scanline else (" (curved geometry)" if geometry_kind == "curved" else "")
-    print(f"{out}: {args.aov}, {args.mode}{which}, {size[0]}x{size[1]}, {mesh.n_faces} faces")
+    shown = ""
+    if material is not None:
+        shown = ", textured" * (material.texture is not None) + ", environment" * (material.environment is not None)
+    print(f"{out}: {args.aov}, {args.mode}{which}{shown}, {size[0]}x{size[1]}, {mesh.n_faces} faces")
     return 0

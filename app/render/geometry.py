@@ -45,8 +45,9 @@ class ShadingGeometry:
     Positions (and edge vectors) are in object space: (world - centre) / scale.
     """
 
-    def __init__(self, p, n, vertex, tri, quads, centre, radius, pairs=True):
+    def __init__(self, p, n, vertex, tri, quads, centre, radius, pairs=True, corner_uv=None):
         self._p, self._n, self._vertex = p, n, vertex  # per corner, object space
+        self._uv = corner_uv  # (C, 2) texture coordinates per corner, or None
         self._tri, self._quad_corners = tri, quads  # (T, 3), (Q, 4) agreeing corner ids
         self._pairs_wanted = pairs
         self._cache = {}
@@ -65,7 +66,10 @@ class ShadingGeometry:
             if self._pairs_wanted:
                 from app.render.pairs import pair_triangles
 
-                return pair_triangles(self._tri, self._vertex, self._n)
+                # two triangles pair only where they agree across their shared edge on the
+                # normals and, when there are any, the texture coordinates (a uv seam)
+                agree = self._n if self._uv is None else np.hstack([self._n, self._uv.astype(self._n.dtype)])
+                return pair_triangles(self._tri, self._vertex, agree)
             return np.zeros((0, 4), dtype=self._tri.dtype), self._tri
 
         return self._cached("split", make)
@@ -86,11 +90,31 @@ class ShadingGeometry:
     def n_quads(self) -> int:
         return len(self._quad_corners)
 
+    def _plain_fan(self) -> np.ndarray:
+        q = self._quad_corners
+        return np.concatenate([self._tri, q[:, [0, 1, 2]], q[:, [0, 2, 3]]]) if len(q) else self._tri
+
+    @property
+    def uv(self) -> dict | None:
+        """(M k, 2) float32 texture coordinates of each primitive array's corners ("tri",
+        "pair", "quad", "plain"), where the mesh has them (PolygonMesh.corner_uv), else
+        None; drawn as the in_uv attribute."""
+        if self._uv is None:
+            return None
+
+        def make():
+            from app.render.materials import primitive_uv
+
+            pairs, singles = self._split()
+            corners = {"tri": singles, "pair": pairs, "quad": self._quad_corners, "plain": self._plain_fan()}
+            return {k: primitive_uv(self._uv, c) for k, c in corners.items()}
+
+        return self._cached("uv", make)
+
     @property
     def plain(self) -> np.ndarray:
         def make():
-            q = self._quad_corners
-            fan = np.concatenate([self._tri, q[:, [0, 1, 2]], q[:, [0, 2, 3]]]) if len(q) else self._tri
+            fan = self._plain_fan()
             out = np.empty((len(fan), 3, 6), dtype=np.float32)
             out[..., :3] = self._p[fan]
             out[..., 3:] = self._n[fan]
@@ -298,4 +322,6 @@ def shading_geometry(
     quads = _agreeing(perm[mesh.face_offsets[quad_faces][:, None] + np.arange(4)], p, corner_normal)
     p32 = p.astype(np.float32)  # what the GPU gets; kept for the arrays made later
     n32 = np.asarray(corner_normal, dtype=np.float32)
-    return ShadingGeometry(p32, n32, mesh.corner_vertices, as_triangles, quads, centre, radius, pairs)
+    return ShadingGeometry(
+        p32, n32, mesh.corner_vertices, as_triangles, quads, centre, radius, pairs, corner_uv=mesh.corner_uv
+    )

@@ -112,8 +112,22 @@ class Scene:
                 # attributes a program does not use (flat shading needs no edges) are skipped
                 layout = " ".join("3f" if n in prog else "3x4" for n in names)
                 content = [(self.buffer(primitive), layout, *[n for n in names if n in prog])]
+                if "in_uv" in prog:  # a textured program (app/render/materials.py)
+                    uv = self.uv_buffer(primitive)
+                    if uv is None:
+                        raise PhongError("a textured draw needs texture coordinates, and the mesh has none")
+                    content.append((uv, "2f", "in_uv"))
             self._vaos[key] = prog.ctx.vertex_array(prog, content)
         return self._vaos[key]
+
+    def uv_buffer(self, primitive: str):
+        """The vbo of the texture coordinates of "tri", "pair", "quad" or "plain"; None if the
+        mesh has none (or the primitive kind is empty)."""
+        key = ("uv", primitive)
+        if key not in self._buffers:
+            uv = (self.geometry.uv or {}).get(primitive)
+            self._buffers[key] = self.ctx.buffer(uv.tobytes()) if uv is not None and len(uv) else None
+        return self._buffers[key]
 
     def patch_vertex_array(self, primitive: str, prog):
         """The vertex array of ``--geometry curved``'s patches: "tri" (every triangle,
@@ -170,10 +184,12 @@ class Renderer:
         self._programs = {}
         self._targets = {}
 
-    def program(self, primitive: str, mode: str, aovs: tuple[str, ...] = AOVS):
+    def program(self, primitive: str, mode: str, aovs: tuple[str, ...] = AOVS, extra: dict | None = None):
         """The program drawing ``primitive`` ("tri", "pair", "quad" or "plain") in ``mode``,
-        writing ``aovs`` to attachments 0, 1, ... in that order."""
-        key = (primitive, mode if primitive != "plain" else "linear", self.occluded, aovs)
+        writing ``aovs`` to attachments 0, 1, ... in that order; ``extra``: more defines
+        (a Material's TEXTURED, ENVIRONMENT)."""
+        extra = extra or {}
+        key = (primitive, mode if primitive != "plain" else "linear", self.occluded, aovs, tuple(sorted(extra.items())))
         if key not in self._programs:
             outputs = {f"OUT_{name.upper()}": str(i) for i, name in enumerate(aovs)}
             if primitive == "plain":
@@ -187,7 +203,7 @@ class Renderer:
                 vert = "phong_corner.vert" if primitive == "corner" else "phong_quad_corner.vert"
                 prog = program(self.ctx, vert, "phong.frag", defines=defines)
             else:
-                defines = {"MODE": str(MODES.index(mode)), **outputs}
+                defines = {"MODE": str(MODES.index(mode)), **outputs, **extra}
                 if primitive == "quad":
                     defines["QUAD"] = "1"
                 if self.occluded == "linear":
@@ -249,6 +265,7 @@ class Renderer:
         pipeline: str | None = None,
         aovs: tuple[str, ...] = AOVS,
         geometry: str = "flat",
+        material=None,
     ) -> None:
         """Draw into the bound framebuffer (depth test on, no culling: both sides are lit),
         writing ``aovs`` to its attachments 0, 1, ... in that order.
@@ -264,6 +281,9 @@ class Renderer:
         baseline of the render benchmark.
         ``geometry`` "curved" tessellates every face into the patch of its edge cubics
         instead (shaders/curved.*, issue 14), whatever the pipeline.
+        ``material`` (app/render/materials.py Material): a texture and an environment map,
+        drawn by the geometry-shader pipeline ("phong"), which carries the texture
+        coordinates (``in_uv``) through to the fragments.
         """
         import moderngl
 
@@ -294,6 +314,14 @@ class Renderer:
             "u_shininess": float(rig.shininess),
             "u_exposure": float(rig.exposure),
         }
+        extra = material.defines() if material is not None else {}
+        if extra:
+            if pipeline == "plain":
+                raise PhongError("the plain pipeline draws no textures or environments")
+            if geometry != "flat":
+                raise PhongError("--texture and --environment: drawn on the flat geometry only; drop --geometry curved")
+            uniforms.update(material.bind(ctx))
+            pipeline = "phong"  # the texture coordinates travel through the geometry shaders
         if geometry != "flat":
             self.check_geometry(geometry, mode)
             return self._draw_curved(scene, mode, uniforms, aovs)
@@ -310,7 +338,7 @@ class Renderer:
         for kind, buffer, draw_mode in draws:
             if scene.buffer(buffer) is None:
                 continue
-            prog = self.program(kind, draw_mode, aovs)
+            prog = self.program(kind, draw_mode, aovs, extra)
             set_uniforms(prog, uniforms)
             vao = scene.vertex_array(buffer, prog)
             vao.render(moderngl.LINES_ADJACENCY if kind in ("pair", "quad") else moderngl.TRIANGLES)
@@ -393,12 +421,15 @@ class Renderer:
         pipeline: str | None = None,
         aovs: tuple[str, ...] = AOVS,
         geometry: str = "flat",
+        material=None,
     ) -> Frame:
         """Render offscreen and read the images of ``aovs`` back (the others are None)."""
         rig = rig or Rig()
         aovs = check_aovs(aovs)
         self.check_geometry(geometry, mode)
-        resolve = self.render_to(scene, camera, mode, size, rig, samples, pipeline, aovs=aovs, geometry=geometry)
+        resolve = self.render_to(
+            scene, camera, mode, size, rig, samples, pipeline, aovs=aovs, geometry=geometry, material=material
+        )
         return self._read(resolve, size, rig, scene.geometry, aovs)
 
     def render_beauty8(
@@ -450,6 +481,7 @@ class Renderer:
         aovs=AOVS,
         formats=None,
         geometry="flat",
+        material=None,
     ):
         """Render into the cached offscreen target ``tag`` and resolve it on the GPU; the
         single-sample framebuffer with one attachment per AOV in ``aovs`` (beauty
@@ -465,7 +497,7 @@ class Renderer:
             # the surface is seen at a grazing angle.
             self.ctx.polygon_offset = OVERLAY_POLYGON_OFFSET
         try:
-            self.draw(scene, camera, mode, rig, pipeline, aovs, geometry=geometry)
+            self.draw(scene, camera, mode, rig, pipeline, aovs, geometry=geometry, material=material)
         finally:
             self.ctx.polygon_offset = (0.0, 0.0)
         if overlay is not None:
