@@ -58,6 +58,8 @@ def test_imports_the_installed_package(installed):
     site, package, shaders, mesh = (Path(ln) for ln in _run([python, "-c", script], work, env).stdout.splitlines())
     assert package.parent.parent == site, f"app imported from {package}, not from the wheel in {site}"
     assert shaders.parent.parent == site and (shaders / "phong.frag").is_file()
+    clone_shaders = sorted(p.name for p in (ROOT / "shaders").iterdir() if p.is_file())
+    assert sorted(p.name for p in shaders.iterdir() if p.is_file()) == clone_shaders, "every GLSL file is shipped"
     assert mesh.parent.parent.parent == site and mesh.is_file()
     shipped_real = sorted(p.name for p in (site / "app" / "meshes" / "real").iterdir())
     assert shipped_real == ["SOURCES.md", "spot.obj", "spot_control_mesh.obj", "spot_texture.png", "suzanne.obj"], (
