@@ -321,7 +321,9 @@ class Viewer:
             try:
                 self.renderer.check_geometry(want, "quadratic")
                 self.geometry = want
-                print(f"geometry: {want}", flush=True)
+                dropped = want == "curved" and (self.textured or self.environment)
+                print(f"geometry: {want}" + (" (drawn without the texture and the environment)" if dropped else ""),
+                      flush=True)  # fmt: skip
             except PhongError as exc:
                 self.title_note = str(exc)
                 print(exc, flush=True)

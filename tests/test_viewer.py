@@ -107,6 +107,11 @@ def test_c_toggles_the_curved_geometry(display, tmp_path, headless):
     assert mad(shot, headless["quadratic"]) > 2 * mad(shot, headless["curved"])
     back, _ = view(display, tmp_path, "--mode", "quadratic", "--keys", "c c", name="b.png")
     assert mad(back, headless["quadratic"]) < 0.01
+    assert "drawn without" not in p.stdout
+    # the curved geometry draws no materials, and says so rather than dropping them silently
+    shot, p = view(display, tmp_path, "--mode", "quadratic", "--environment", "default", "--keys", "c", name="c.png")
+    assert "geometry: curved (drawn without the texture and the environment)" in p.stdout
+    assert mad(shot, headless["curved"]) < 0.01
 
 
 def test_split_view_is_linear_left_and_quadratic_right(display, tmp_path, headless):
