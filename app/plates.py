@@ -125,26 +125,28 @@ def render_plate(renderer, name: str, coarse, dense, size, out: Path) -> dict:
     return summary
 
 
+def write_csv(path: Path, header, rows) -> None:
+    """``rows`` (lists of cells) under ``header`` as CSV, atomically."""
+    from app.meshio.atomic import atomic_output
+
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(header)
+    w.writerows(rows)
+    with atomic_output(path, "w") as fh:
+        fh.write(buf.getvalue())
+
+
 def write_table(out: Path, rows, factors, geometry_rows=()) -> None:
     from app.meshio.atomic import atomic_output
     from app.normal_error import GeometryRow, Row, geometry_markdown, markdown
 
-    buf = io.StringIO()
-    w = csv.writer(buf, lineterminator="\n")
-    w.writerow(Row.COLUMNS)
-    for r in rows:
-        w.writerow([*r.as_tuple()[:5], f"{r.mean_deg:.4f}", f"{r.max_deg:.4f}"])
-    with atomic_output(out / "normal_error.csv", "w") as fh:
-        fh.write(buf.getvalue())
+    write_csv(out / "normal_error.csv", Row.COLUMNS,
+              ([*r.as_tuple()[:5], f"{r.mean_deg:.4f}", f"{r.max_deg:.4f}"] for r in rows))  # fmt: skip
     text = markdown(rows, factors)
     if geometry_rows:
-        buf = io.StringIO()
-        w = csv.writer(buf, lineterminator="\n")
-        w.writerow(GeometryRow.COLUMNS)
-        for r in geometry_rows:
-            w.writerow([*r.as_tuple()[:5], f"{r.mean_dist:.6f}", f"{r.max_dist:.6f}"])
-        with atomic_output(out / "geometry_error.csv", "w") as fh:
-            fh.write(buf.getvalue())
+        write_csv(out / "geometry_error.csv", GeometryRow.COLUMNS,
+                  ([*r.as_tuple()[:5], f"{r.mean_dist:.6f}", f"{r.max_dist:.6f}"] for r in geometry_rows))  # fmt: skip
         text += "\n" + geometry_markdown(geometry_rows)
     with atomic_output(out / "normal_error.md", "w") as fh:
         fh.write(text)
