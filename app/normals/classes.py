@@ -23,7 +23,7 @@ from numba import njit
 from app.mesh import PolygonMesh
 from app.normals.edges import EdgeTable
 from app.normals.face_normals import FaceNormals
-from app.normals.signed_union import flatten, new_forest, union
+from app.normals.signed_union import flatten, new_forest, number_components, union
 
 #: Below this fraction of the bounding box volume a closed class's signed volume is taken
 #: as zero (a flat closed surface, e.g. two coincident sheets) and the majority rule decides.
@@ -96,14 +96,7 @@ def _classes_kernel(
         flip = 1 if corner_forward[c1[i]] == corner_forward[c2[i]] else 0
         union(parent, rel, conflict, corner_face[c1[i]], corner_face[c2[i]], flip)
     root, parity = flatten(parent, rel)
-    face_class = np.empty(n_faces, np.int64)
-    n_classes = 0
-    for f in range(n_faces):
-        if root[f] == f:
-            face_class[f] = n_classes
-            n_classes += 1
-        else:
-            face_class[f] = face_class[root[f]]
+    face_class, n_classes = number_components(root)
     first_face = np.empty(n_classes, np.int64)
     orientable = np.empty(n_classes, np.bool_)
     volume = np.zeros(n_classes)

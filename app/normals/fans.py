@@ -25,7 +25,7 @@ from app.mesh import SMOOTH_OFF, PolygonMesh
 from app.normals.classes import Classes
 from app.normals.edges import EdgeTable
 from app.normals.face_normals import FaceNormals
-from app.normals.signed_union import flatten, new_forest, union
+from app.normals.signed_union import flatten, new_forest, number_components, union
 
 #: The normal a corner gets when neither its fan nor its face has one (a fan of degenerate
 #: faces only): +Z, as Blender does for zero-area faces.
@@ -245,14 +245,7 @@ def _fan_kernel(root, parity, conflict, w, corner_face, unit, degenerate, face_s
     n = root.shape[0]
     # Number the fans in corner order (a fan's root is its smallest corner, so it comes
     # first), so the sums are a compact (fans, 3) array rather than a (corners, 3) one.
-    fan = np.empty(n, np.int64)
-    n_fans = 0
-    for c in range(n):
-        if root[c] == c:
-            fan[c] = n_fans
-            n_fans += 1
-        else:
-            fan[c] = fan[root[c]]
+    fan, n_fans = number_components(root)
     fan_sum = np.zeros((n_fans, 3))
     for c in range(n):
         f = corner_face[c]

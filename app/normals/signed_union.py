@@ -6,9 +6,9 @@ edges of a fan) need the components of such a graph, the sign of each node relat
 component's root, and whether some cycle has odd parity (a Moebius strip: no consistent
 orientation exists).
 
-This is the one compiled kernel of the project: scipy's ``connected_components`` on the
-doubled graph took 0.9 s for 1.3 M faces and is twice that for corners; the kernel below is
-O(E alpha(E)) and an order of magnitude faster (``phong-revisited bench normals``).
+The passes' compiled kernels call these functions (scipy's ``connected_components`` on the
+doubled graph took 0.9 s for 1.3 M faces and is twice that for corners; union-find is
+O(E alpha(E)) and an order of magnitude faster, ``phong-revisited bench normals``).
 """
 
 from __future__ import annotations
@@ -75,31 +75,17 @@ def flatten(parent, rel):
 
 
 @njit(cache=True, nogil=True)
-def _signed_union_find(n, a, b, flip):
-    parent, rel, conflict = new_forest(n)
-    for i in range(a.shape[0]):
-        union(parent, rel, conflict, a[i], b[i], flip[i])
-    root, parity = flatten(parent, rel)
-    return root, parity, conflict
-
-
-def signed_components(n: int, a: np.ndarray, b: np.ndarray, flip: np.ndarray):
-    """Components of n nodes joined by edges (a[i], b[i]) with parity flip[i].
-
-    Parameters
-    ----------
-    n : number of nodes
-    a, b : (E,) int, edge end points
-    flip : (E,) bool, True where the two ends must have opposite signs
-
-    Returns
-    -------
-    root : (n,) int64, the smallest node of each node's component
-    parity : (n,) uint8, 1 where the node's sign is opposite to its root's
-    conflict : (n,) bool, meaningful at roots: some cycle of the component has odd parity
-        (then ``parity`` is the parity along a spanning tree, and some edges disagree)
-    """
-    a = np.ascontiguousarray(a, dtype=np.int64)
-    b = np.ascontiguousarray(b, dtype=np.int64)
-    flip = np.ascontiguousarray(flip, dtype=np.uint8)
-    return _signed_union_find(np.int64(n), a, b, flip)
+def number_components(root):
+    """(n,) int64 component number of every node and the number of components, numbered in
+    node order: a component's root is its smallest node (``union`` keeps it so), so it comes
+    first and takes the next number."""
+    n = root.shape[0]
+    number = np.empty(n, np.int64)
+    count = 0
+    for x in range(n):
+        if root[x] == x:
+            number[x] = count
+            count += 1
+        else:
+            number[x] = number[root[x]]
+    return number, count
