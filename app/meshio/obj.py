@@ -26,9 +26,8 @@ from app.meshio.text import (
     line_table,
     numbers_per_line,
     obj_corners,
-    read_bytes,
+    read_text_bytes,
     split_lines,
-    strip_bom,
 )
 
 #: Statements that are valid OBJ and carry nothing a polygon mesh needs.
@@ -65,10 +64,7 @@ def read_obj(path: str | Path) -> PolygonMesh:
     """
     path = Path(path)
     name = str(path)
-    raw = read_bytes(path)
-    if b"\0" in raw[:4096]:
-        raise MeshError(name, "not a text OBJ file (binary data found)", line=1)
-    raw = strip_bom(raw)
+    raw = read_text_bytes(path, "OBJ")
     scan = _scan_vectorized(name, raw)
     if scan is not None:
         try:

@@ -16,7 +16,7 @@ import numpy as np
 
 from app.errors import MeshError
 from app.mesh import PolygonMesh
-from app.meshio.text import HASH, NL, numbers_per_line, read_bytes, split_lines, strip_bom
+from app.meshio.text import HASH, NL, numbers_per_line, read_text_bytes, split_lines
 
 #: ST: texture coordinates, C: colours, N: normals follow each vertex's x y z.
 _HEADER = re.compile(r"(ST)?C?N?OFF")
@@ -25,10 +25,7 @@ _HEADER = re.compile(r"(ST)?C?N?OFF")
 def read_off(path: str | Path) -> PolygonMesh:
     """Read an ASCII OFF file; extra columns (colours, normals) are ignored."""
     name = str(path)
-    raw = read_bytes(path)
-    if b"\0" in raw[:4096]:
-        raise MeshError(name, "not a text OFF file (binary data found)", line=1)
-    raw = strip_bom(raw)
+    raw = read_text_bytes(path, "OFF")
     fast = _read_vectorized(name, raw)
     if fast is not None:
         return fast

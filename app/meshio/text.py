@@ -45,12 +45,18 @@ def split_lines(text: str) -> list[str]:
     return lines
 
 
-def read_text(path: str | Path, kind: str) -> list[str]:
-    """The file's lines; binary data is an error naming the format expected."""
+def read_text_bytes(path: str | Path, kind: str) -> bytes:
+    """The bytes of a text mesh file without its byte order mark; binary data is an error
+    naming the format expected (``kind``: "OBJ", "OFF", ...)."""
     raw = read_bytes(path)
     if b"\0" in raw[:4096]:
         raise MeshError(str(path), f"not a text {kind} file (binary data found)", line=1)
-    return split_lines(strip_bom(raw).decode("utf-8", errors="replace"))
+    return strip_bom(raw)
+
+
+def read_text(path: str | Path, kind: str) -> list[str]:
+    """The file's lines; binary data is an error naming the format expected."""
+    return split_lines(read_text_bytes(path, kind).decode("utf-8", errors="replace"))
 
 
 def parse_numbers(text: bytes | np.ndarray, dtype) -> np.ndarray | None:
