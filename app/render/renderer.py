@@ -74,11 +74,6 @@ class Scene:
             self._buffers[key] = self.ctx.buffer(data.tobytes()) if len(data) else None
         return self._buffers[key]
 
-    @property
-    def buffers(self) -> dict:
-        """The non-empty buffers of the geometry shader and plain pipelines, by primitive."""
-        return {k: b for k in PRIMITIVE_ARRAYS if (b := self.buffer(k)) is not None}
-
     def vertex_array(self, primitive, prog):
         """The vertex array of ``primitive`` ("tri", "pair", "quad", "plain", or a corners
         buffer key ("linear" or "curved", mode, linear_below)) for ``prog``; None if empty."""
