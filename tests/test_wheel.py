@@ -37,7 +37,8 @@ def installed(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("wheel")
     assert not tmp.resolve().is_relative_to(ROOT.resolve()), "the work folder must be outside the clone"
     env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "PHONG_SHADERS", "VIRTUAL_ENV")}
-    env["NUMBA_CACHE_DIR"] = str(tmp / "numba-cache")
+    env.pop("NUMBA_CACHE_DIR", None)
+    env["XDG_CACHE_HOME"] = str(tmp / "xdg-cache")  # where the installed package caches numba's kernels
     src = tmp / "src"
     shutil.copytree(ROOT, src, symlinks=True, ignore=shutil.ignore_patterns(*NOT_BUILT))
     _run([sys.executable, "-m", "pip", "wheel", ".", "--no-deps", "-w", tmp / "dist", "-q"], src, env)
@@ -119,20 +120,45 @@ def test_plates_and_models(installed, renderer):
     )
 
 
-@pytest.mark.parametrize(("package_writable", "home_writable", "falls_back"),
-                         [(True, False, False), (False, True, False), (False, False, True)])  # fmt: skip
-def test_numba_cache_falls_back_to_the_temp_dir_only_where_nothing_else_is_writable(
-    monkeypatch, tmp_path, package_writable, home_writable, falls_back
-):
+def test_numba_cache_stays_beside_the_code_only_in_a_clone(tmp_path):
+    """A clone caches beside the code (numba's own choice); an installed package caches in
+    the user's cache folder, never in site-packages (files left there outlive pip uninstall
+    and shadow a later editable install); the user's NUMBA_CACHE_DIR stands."""
     import app
 
-    home = tmp_path / "home"
-    home.mkdir()
-    package = os.path.dirname(os.path.abspath(app.__file__))
-    monkeypatch.setenv("HOME", str(home))
-    monkeypatch.setattr(os, "access", lambda p, mode: package_writable if str(p) == package else home_writable)
-    environ = {}
-    folder = app.numba_cache_fallback(environ)
-    assert (folder is not None) == falls_back
-    assert environ.get("NUMBA_CACHE_DIR") == folder
-    assert app.numba_cache_fallback({"NUMBA_CACHE_DIR": "/chosen"}) is None  # the user's choice stands
+    clone = tmp_path / "clone" / "app"
+    site = tmp_path / "venv" / "lib" / "site-packages" / "app"
+    for d in (clone, site):
+        d.mkdir(parents=True)
+    cache = tmp_path / "cache"
+    assert app.numba_cache_dir({"XDG_CACHE_HOME": str(cache)}, str(clone)) is None
+    environ = {"XDG_CACHE_HOME": str(cache)}
+    folder = app.numba_cache_dir(environ, str(site))
+    assert folder == str(cache / "phong-revisited" / "numba") == environ["NUMBA_CACHE_DIR"]
+    assert os.path.isdir(folder)
+    assert app.numba_cache_dir({"NUMBA_CACHE_DIR": "/chosen"}, str(site)) is None  # the user's choice stands
+
+
+def test_numba_cache_falls_back_to_the_temp_dir_where_nothing_else_is_writable(tmp_path):
+    import tempfile
+
+    import app
+
+    site = tmp_path / "site-packages" / "app"
+    site.mkdir(parents=True)
+    blocked = tmp_path / "file"
+    blocked.write_text("")  # a file where the cache folder's parent would be: makedirs fails
+    environ = {"XDG_CACHE_HOME": str(blocked)}
+    folder = app.numba_cache_dir(environ, str(site))
+    assert folder == os.path.join(tempfile.gettempdir(), f"phong-revisited-numba-{os.getuid()}")
+    assert environ["NUMBA_CACHE_DIR"] == folder
+
+
+def test_an_installed_package_writes_no_cache_into_site_packages(installed, ball):
+    """After the commands ran (ball: normals), numba's cache files are in the user's cache
+    folder, none in site-packages (they would outlive pip uninstall)."""
+    _, python, work, env = installed
+    purelib = "import sysconfig; print(sysconfig.get_path('purelib'))"
+    site = Path(_run([python, "-c", purelib], work, env).stdout.strip())
+    assert not list((site / "app").rglob("*.nbi"))
+    assert list((Path(env["XDG_CACHE_HOME"]) / "phong-revisited" / "numba").rglob("*.nbi"))
