@@ -20,6 +20,7 @@ import time
 from dataclasses import dataclass, field
 
 import numpy as np
+from numba import njit
 
 from app.mesh import PolygonMesh
 from app.normals.classes import Classes, equivalence_classes
@@ -104,19 +105,20 @@ def compute_normals(
         "fans": t5 - t4,
     }
 
-    face_normal = fn.unit * classes.face_sign[:, None]
+    face_normal = _oriented(fn.unit, classes.face_sign)
+    n_boundary, n_nonmanifold = _count_uses(edges.uses)
     stats = {
         "faces": mesh.n_faces,
         "vertices": mesh.n_vertices,
         "corners": mesh.n_corners,
         "edges": edges.n_edges,
         "good_edges": len(good[0]),
-        "boundary_edges": int((edges.uses == 1).sum()),
-        "nonmanifold_edges": int((edges.uses >= 3).sum()),
+        "boundary_edges": int(n_boundary),
+        "nonmanifold_edges": int(n_nonmanifold),
         "classes": classes.n_classes,
         "nonorientable_classes": int((~classes.orientable).sum()),
         "closed_classes": int(classes.closed.sum()),
-        "flipped_faces": int((classes.face_sign < 0).sum()),
+        "flipped_faces": int(np.count_nonzero(classes.face_sign < 0)),
         "degenerate_faces": int(fn.degenerate.sum()),
         "fans": fans.n_fans,
         "nonorientable_fans": fans.nonorientable_fans,
@@ -139,6 +141,29 @@ def compute_normals(
         stats=stats,
         passes=(fn, edges, classes, fans),
     )
+
+
+@njit(cache=True, nogil=True)
+def _oriented(unit, face_sign):
+    """(F, 3) ``unit * face_sign[:, None]``, in a kernel: numpy's (F, 3) product was a fresh
+    array that numpy asks the kernel to back with huge pages, and on first touch those
+    took several times as long here as numba's ordinary ones."""
+    out = np.empty_like(unit)
+    for f in range(unit.shape[0]):
+        g = face_sign[f]
+        out[f, 0], out[f, 1], out[f, 2] = unit[f, 0] * g, unit[f, 1] * g, unit[f, 2] * g
+    return out
+
+
+@njit(cache=True, nogil=True)
+def _count_uses(uses):
+    """Boundary edges (one use) and non-manifold ones (three or more), without (E,) temporaries."""
+    boundary = 0
+    nonmanifold = 0
+    for e in range(uses.shape[0]):
+        boundary += uses[e] == 1
+        nonmanifold += uses[e] >= 3
+    return boundary, nonmanifold
 
 
 def oriented_faces(mesh: PolygonMesh, face_sign: np.ndarray) -> np.ndarray:

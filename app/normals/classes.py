@@ -96,7 +96,7 @@ def _classes_kernel(
         flip = 1 if corner_forward[c1[i]] == corner_forward[c2[i]] else 0
         union(parent, rel, conflict, corner_face[c1[i]], corner_face[c2[i]], flip)
     root, parity = flatten(parent, rel)
-    face_class, n_classes = number_components(root)
+    face_class, n_classes = number_components(root, np.empty(n_faces, np.int64))
     first_face = np.empty(n_classes, np.int64)
     orientable = np.empty(n_classes, np.bool_)
     volume = np.zeros(n_classes)

@@ -44,11 +44,10 @@ class EdgeTable:
 
 def edge_table(mesh: PolygonMesh) -> EdgeTable:
     """Group the corner-edges of a mesh by their unordered vertex pair, in O(C)."""
-    a = mesh.corner_vertices
-    return corner_edge_table(a, a[mesh.corner_next], mesh.n_vertices)
+    return corner_edge_table(mesh.corner_vertices, None, mesh.n_vertices, mesh.corner_next)
 
 
-def corner_edge_table(a: np.ndarray, b: np.ndarray, n_vertices: int) -> EdgeTable:
+def corner_edge_table(a: np.ndarray, b: np.ndarray | None, n_vertices: int, nxt: np.ndarray | None = None) -> EdgeTable:
     """Group corner-edges a[c] -> b[c] ((C,) int64 vertex ids below ``n_vertices``) by their
     unordered vertex pair: a mesh's, or those of any list of polygons (the renderer's
     triangle pairs use it on fanned triangles, corner-edge 3 t + k).
@@ -56,10 +55,19 @@ def corner_edge_table(a: np.ndarray, b: np.ndarray, n_vertices: int) -> EdgeTabl
     A counting sort by the lower vertex, then a sort by the higher one inside each
     vertex's (small) bucket; the same as one argsort of lo * V + hi, which took 0.5 s for
     3.9 M corner-edges here, against 0.05 s for this compiled kernel.
+
+    With ``nxt`` ((C,) int64) instead of ``b``, b is ``a[nxt]``, read in the kernel: a mesh's
+    corner-edges end at the next corner's vertex, and the gathered (C,) array was 126 MB
+    of fresh pages per call at 5 M faces.
     """
     a = np.ascontiguousarray(a, dtype=np.int64)
-    b = np.ascontiguousarray(b, dtype=np.int64)
-    corner_edge, forward, order, use_start, uses, edge_vertices = _edge_kernel(a, b, np.int64(n_vertices))
+    if b is None:
+        b = np.zeros(0, np.int64)
+        nxt = np.ascontiguousarray(nxt, dtype=np.int64)
+    else:
+        b = np.ascontiguousarray(b, dtype=np.int64)
+        nxt = np.zeros(0, np.int64)
+    corner_edge, forward, order, use_start, uses, edge_vertices = _edge_kernel(a, b, nxt, np.int64(n_vertices))
     return EdgeTable(
         corner_edge=corner_edge,
         corner_forward=forward,
@@ -71,15 +79,18 @@ def corner_edge_table(a: np.ndarray, b: np.ndarray, n_vertices: int) -> EdgeTabl
 
 
 @njit(cache=True, nogil=True)
-def _edge_kernel(a, b, n_vertices):
+def _edge_kernel(a, b, nxt, n_vertices):
     """The counting sort of ``corner_edge_table``. Each bucket keeps the higher vertex of its
     corner-edges beside them (``key``), so the sort inside a bucket and the numbering of the
-    edges read one contiguous array instead of gathering a[c], b[c] again at random."""
+    edges read one contiguous array instead of gathering a[c], b[c] again at random.
+    Corner-edge c ends at ``b[c]``, or at ``a[nxt[c]]`` where ``b`` is empty. The results
+    are views of arrays sized by the corner-edges (never-touched pages cost nothing)."""
     n = a.shape[0]
+    gather = b.shape[0] != n
     count = np.zeros(n_vertices + 1, np.int64)
     forward = np.empty(n, np.bool_)
     for c in range(n):
-        x, y = a[c], b[c]
+        x, y = a[c], a[nxt[c]] if gather else b[c]
         forward[c] = x < y
         if x != y:
             count[min(x, y) + 1] += 1
@@ -90,7 +101,7 @@ def _edge_kernel(a, b, n_vertices):
     key = np.empty(m, np.int64)
     fill = count[:-1].copy()
     for c in range(n):
-        x, y = a[c], b[c]
+        x, y = a[c], a[nxt[c]] if gather else b[c]
         if x != y:
             lo = min(x, y)
             i = fill[lo]
@@ -137,7 +148,7 @@ def _edge_kernel(a, b, n_vertices):
     uses = np.empty(n_edges, np.int64)
     for e in range(n_edges):
         uses[e] = starts[e + 1] - starts[e]
-    return corner_edge, forward, order, starts[: n_edges + 1].copy(), uses, verts[:n_edges].copy()
+    return corner_edge, forward, order, starts[: n_edges + 1], uses, verts[:n_edges]
 
 
 @njit(cache=True, nogil=True)
@@ -219,6 +230,8 @@ def good_neighbour_edges(mesh: PolygonMesh, edges: EdgeTable):
 
     # Two faces that share a 2-use edge and an edge with three or more uses: rare (both
     # faces touch a non-manifold edge), so only those candidates are checked, by lookup.
+    if edges.n_edges == 0 or edges.uses.max() < 3:  # (no (E,) temporaries on a manifold mesh)
+        return edge, c1, c2
     use_edge, use_corner = multi_use_edges(edges)
     if len(use_edge):
         f1, f2 = cf[c1], cf[c2]
@@ -292,7 +305,7 @@ def _good_kernel(face_offsets, corner_edge, uses, use_start, use_corners, corner
             continue
         out_e[g], out_1[g], out_2[g] = e, c1, c2
         g += 1
-    return out_e[:g].copy(), out_1[:g].copy(), out_2[:g].copy()
+    return out_e[:g], out_1[:g], out_2[:g]
 
 
 def concat_ranges(starts: np.ndarray, counts: np.ndarray) -> np.ndarray:

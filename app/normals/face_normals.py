@@ -66,7 +66,9 @@ def frame_exponent(vertices: np.ndarray) -> int:
     """The power of two the areas and volumes of pass 1 are measured in (see FaceNormals)."""
     if len(vertices) == 0:
         return 0
-    m = float(np.max(np.abs(vertices)))
+    # the largest magnitude without an (V, 3) temporary (NaN where any coordinate is NaN)
+    hi, lo = float(np.max(vertices)), float(np.min(vertices))
+    m = hi if math.isnan(hi) else max(hi, -lo)
     if not np.isfinite(m) or m == 0.0 or 2.0**-FRAME_RANGE <= m <= 2.0**FRAME_RANGE:
         return 0
     return max(math.frexp(m)[1], -1000)  # 2**1000 still a float64: a subnormal-only mesh

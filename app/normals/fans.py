@@ -170,17 +170,9 @@ def _all_triangles(corner_face):
     return True
 
 
-def corner_weights(mesh: PolygonMesh, fn: FaceNormals, weights: Weights) -> np.ndarray:
-    """(C,) weight of each corner's face normal in its fan's mean; 0 for degenerate faces."""
-    weights = Weights(weights)
-    if weights is Weights.UNIFORM:
-        w = np.ones(mesh.n_corners)
-    elif weights is Weights.AREA:
-        w = fn.area[mesh.corner_face]
-    else:
-        w = fn.corner_angle.copy()
-    w[fn.degenerate[mesh.corner_face]] = 0.0
-    return w
+#: ``_fan_kernel``'s weight_mode of each weighting (the weights are taken there, corner by
+#: corner: as a (C,) array they were one more fresh array, and a gather, per call)
+_WEIGHT_MODE = {Weights.UNIFORM: 0, Weights.AREA: 1, Weights.ANGLE: 2}
 
 
 def corner_normals(
@@ -210,11 +202,13 @@ def corner_normals(
         fn.degenerate,
         cos_crease,
     )
-    normal, corner_output, n_output, n_fallback, n_facing_away = _fan_kernel(
+    normal, corner_output, n_output, n_fans, n_nonorientable, n_fallback, n_facing_away = _fan_kernel(
         root,
         parity,
         conflict,
-        corner_weights(mesh, fn, weights),
+        _WEIGHT_MODE[Weights(weights)],
+        fn.corner_angle,
+        fn.area,
         mesh.corner_face,
         fn.unit,
         fn.degenerate,
@@ -222,34 +216,58 @@ def corner_normals(
         FALLBACK_NORMAL,
         sharp_corners is SharpCorners.FACE,
     )
-    is_root = root == np.arange(mesh.n_corners)
     return Fans(
         corner_normal=normal,
         corner_output=corner_output,
         n_output=int(n_output),
-        n_fans=int(is_root.sum()),
-        nonorientable_fans=int((conflict & is_root).sum()),
+        n_fans=int(n_fans),
+        nonorientable_fans=int(n_nonorientable),
         fallback_corners=int(n_fallback),
         facing_away_corners=int(n_facing_away),
     )
 
 
 @njit(cache=True, nogil=True)
-def _fan_kernel(root, parity, conflict, w, corner_face, unit, degenerate, face_sign, fallback_normal, face_if_away):
+def _fan_kernel(
+    root, parity, conflict, weight_mode, angle, area, corner_face, unit, degenerate, face_sign,
+    fallback_normal, face_if_away,
+):  # fmt: skip
     """Fan means, fallbacks and output vertex numbering, in two loops over the corners.
 
     A fan's sum is kept in the frame of its root corner's input winding; a corner with
     parity 1 sees it with the opposite sign. Compiled for the same reason as the face
     kernel: as array operations this was ~2 s for 3.9 M corners, most of it temporaries.
+    The weight of a corner (``weight_mode`` 0 uniform, 1 face area, 2 corner angle) is 0 on
+    a degenerate face. ``root`` is overwritten with the fan numbers.
     """
     n = root.shape[0]
+    # which fans have an odd cycle, by fan number (their roots' conflict)
+    n_fans = 0
+    for c in range(n):
+        if root[c] == c:
+            n_fans += 1
+    fan_conflict = np.empty(n_fans, np.bool_)
+    k = 0
+    for c in range(n):
+        if root[c] == c:
+            fan_conflict[k] = conflict[c]
+            k += 1
     # Number the fans in corner order (a fan's root is its smallest corner, so it comes
-    # first), so the sums are a compact (fans, 3) array rather than a (corners, 3) one.
-    fan, n_fans = number_components(root)
+    # first), so the sums are a compact (fans, 3) array rather than a (corners, 3) one;
+    # in place of the roots, which are not needed any more.
+    fan, n_fans = number_components(root, root)
     fan_sum = np.zeros((n_fans, 3))
     for c in range(n):
         f = corner_face[c]
-        s = -w[c] if parity[c] else w[c]
+        if degenerate[f]:
+            w = 0.0
+        elif weight_mode == 0:
+            w = 1.0
+        elif weight_mode == 1:
+            w = area[f]
+        else:
+            w = angle[c]
+        s = -w if parity[c] else w
         r = fan[c]
         fan_sum[r, 0] += s * unit[f, 0]
         fan_sum[r, 1] += s * unit[f, 1]
@@ -271,10 +289,11 @@ def _fan_kernel(root, parity, conflict, w, corner_face, unit, degenerate, face_s
         # a zero mean) take the face normal. A mean facing away from the corner's own
         # (non-degenerate) face is still the paper's average; only SharpCorners.FACE
         # replaces it by the face normal.
-        away = not conflict[root[c]] and not degenerate[f] and facing <= 0.0 and length > 1e-300
+        odd = fan_conflict[r]
+        away = not odd and not degenerate[f] and facing <= 0.0 and length > 1e-300
         if away:
             n_facing_away += 1
-        fallback = conflict[root[c]] or length <= 1e-300 or (face_if_away and away)
+        fallback = odd or length <= 1e-300 or (face_if_away and away)
         if fallback:
             n_fallback += 1
             if degenerate[f]:
@@ -292,4 +311,8 @@ def _fan_kernel(root, parity, conflict, w, corner_face, unit, degenerate, face_s
             number[key] = n_output
             n_output += 1
         output[c] = number[key]
-    return normal, output, n_output, n_fallback, n_facing_away
+    n_nonorientable = 0
+    for k in range(n_fans):
+        if fan_conflict[k]:
+            n_nonorientable += 1
+    return normal, output, n_output, n_fans, n_nonorientable, n_fallback, n_facing_away

@@ -63,24 +63,22 @@ def new_forest(n):
 
 @njit(cache=True, nogil=True)
 def flatten(parent, rel):
-    """Every node's root and parity to it, (n,) int64 and (n,) uint8."""
-    n = parent.shape[0]
-    root = np.empty(n, np.int64)
-    parity = np.empty(n, np.uint8)
-    for x in range(n):
-        r, p = _find(parent, rel, x)
-        root[x] = r
-        parity[x] = p
-    return root, parity
+    """Every node's root and parity to it, (n,) int64 and (n,) uint8: ``parent`` and ``rel``
+    themselves, in place (after a find on every node, each points straight at its root with
+    its parity; a root's rel stays 0). No new arrays: for the fans' 15.7 M corners two
+    fresh ones were 142 MB of pages the kernel zeroes on first touch, every call."""
+    for x in range(parent.shape[0]):
+        _find(parent, rel, x)
+    return parent, rel
 
 
 @njit(cache=True, nogil=True)
-def number_components(root):
-    """(n,) int64 component number of every node and the number of components, numbered in
-    node order: a component's root is its smallest node (``union`` keeps it so), so it comes
-    first and takes the next number."""
+def number_components(root, number):
+    """The component number of every node, written into ``number`` ((n,) int64; ``root``
+    itself to number in place), and the number of components, numbered in node order: a
+    component's root is its smallest node (``union`` keeps it so), so it comes first and
+    takes the next number (in place too: a node's root, before it, is numbered already)."""
     n = root.shape[0]
-    number = np.empty(n, np.int64)
     count = 0
     for x in range(n):
         if root[x] == x:
