@@ -96,3 +96,17 @@ def test_fast_engine_equals_literal_one_on_strips(mesh):
 )
 def test_fast_engine_equals_literal_one_on_the_paper_configurations(mesh):
     assert_same(mesh)
+
+
+@settings(max_examples=100, deadline=None)
+@given(soups())
+def test_edge_table_reads_the_next_vertex_as_the_given_end_vertices(mesh):
+    """The edge kernel's two inputs: a mesh's corner-edges end at a[next], read in the kernel;
+    any other list of corner-edges (the renderer's pairs) gives b. Same table either way."""
+    from app.normals.edges import corner_edge_table, edge_table
+
+    a = mesh.corner_vertices
+    by_next = edge_table(mesh)
+    given_b = corner_edge_table(a, a[mesh.corner_next], mesh.n_vertices)
+    for name in ("corner_edge", "corner_forward", "edge_vertices", "uses", "use_corners", "use_start"):
+        assert np.array_equal(getattr(by_next, name), getattr(given_b, name)), name
