@@ -132,29 +132,83 @@ def _dot(a, b):
     return np.einsum("...i,...i->...", a, b)
 
 
+class DenseSurface:
+    """A dense mesh's triangles and a k-d tree of their centroids, built once, for
+    closest-point queries."""
+
+    def __init__(self, dense: PolygonMesh):
+        from scipy.spatial import cKDTree
+
+        from app.meshio import fan_triangles
+
+        self.mesh = dense
+        self.tri_corners = fan_triangles(dense.face_offsets, np.arange(dense.n_corners))  # (T, 3) corner ids
+        self.p = dense.vertices[dense.corner_vertices[self.tri_corners]]  # (T, 3, 3)
+        self.tree = cKDTree(self.p.mean(axis=1))
+        used = np.zeros(dense.n_vertices, dtype=bool)
+        used[dense.corner_vertices] = True
+        self.diagonal = float(np.linalg.norm(np.ptp(dense.vertices[used], axis=0)))
+
+    def closest(self, points: np.ndarray, candidates: int = CANDIDATES) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The point of the dense mesh nearest each of ``points`` (M, 3), found among the
+        ``candidates`` triangles with the nearest centroids: (corners (M, 3) of its triangle,
+        its barycentric coordinates (M, 3), the point (M, 3))."""
+        k = min(candidates, len(self.tri_corners))
+        best_t = np.empty(len(points), dtype=np.int64)
+        best_lam, best_q = np.empty((len(points), 3)), np.empty((len(points), 3))
+        for lo in range(0, len(points), 1 << 15):  # in blocks: (block, k, 3) arrays, not (M, k, 3)
+            block = points[lo : lo + (1 << 15)]
+            _, cand = self.tree.query(block, k=k, workers=-1)
+            cand = cand.reshape(len(block), k)
+            a, b, c = (self.p[cand, i] for i in range(3))  # (m, k, 3)
+            x = np.broadcast_to(block[:, None, :], a.shape)
+            lam = closest_on_triangles(x, a, b, c)
+            q = lam[..., :1] * a + lam[..., 1:2] * b + lam[..., 2:] * c
+            best = np.argmin(((q - x) ** 2).sum(axis=-1), axis=1)
+            rows = np.arange(len(block))
+            best_t[lo : lo + len(block)], best_lam[lo : lo + len(block)] = cand[rows, best], lam[rows, best]
+            best_q[lo : lo + len(block)] = q[rows, best]
+        return self.tri_corners[best_t], best_lam, best_q
+
+
 def dense_normals_at(points: np.ndarray, dense: PolygonMesh, dense_corner_normal: np.ndarray) -> np.ndarray:
     """(M, 3) unit normals of the dense surface at the points nearest ``points`` (M, 3): the
     dense corner normals interpolated barycentrically at the closest point of the nearest
-    triangle (found among the CANDIDATES triangles with the nearest centroids)."""
-    from scipy.spatial import cKDTree
-
-    from app.meshio import fan_triangles
-
-    tri_corners = fan_triangles(dense.face_offsets, np.arange(dense.n_corners))  # (T, 3) corner ids
-    p = dense.vertices[dense.corner_vertices[tri_corners]]  # (T, 3, 3)
-    k = min(CANDIDATES, len(tri_corners))
-    _, cand = cKDTree(p.mean(axis=1)).query(points, k=k)
-    cand = cand.reshape(len(points), k)
-    a, b, c = (p[cand, i] for i in range(3))  # (M, k, 3)
-    x = np.broadcast_to(points[:, None, :], a.shape)
-    lam = closest_on_triangles(x, a, b, c)
-    q = lam[..., :1] * a + lam[..., 1:2] * b + lam[..., 2:] * c
-    best = np.argmin(((q - x) ** 2).sum(axis=-1), axis=1)
-    rows = np.arange(len(points))
-    t, lam = cand[rows, best], lam[rows, best]
-    n = np.einsum("mk,mkd->md", lam, dense_corner_normal[tri_corners[t]])
+    triangle (DenseSurface.closest); ``dense`` a PolygonMesh or its DenseSurface."""
+    surface = dense if isinstance(dense, DenseSurface) else DenseSurface(dense)
+    corners, lam, _ = surface.closest(points)
+    n = np.einsum("mk,mkd->md", lam, dense_corner_normal[corners])
     length = np.linalg.norm(n, axis=1, keepdims=True)
     return np.divide(n, length, out=np.zeros_like(n), where=length > 0)
+
+
+GEOMETRY_LATTICE = 4  # points per triangle edge at which the coarse surface is sampled
+# candidates per geometric query: the means move by under 0.2% from 16 on the shared scans, in half the time
+GEOMETRY_CANDIDATES = 8
+GEOMETRIES = (("flat", None), ("curved arc", "arc"), ("curved pn", "pn"))  # (name, edge tangent)
+
+
+def geometric_errors(coarse: PolygonMesh, corner_normal: np.ndarray, dense) -> dict[str, np.ndarray]:
+    """{geometry: (F * S,) distances}: from the coarse surface, sampled at a triangle lattice
+    of every (fanned) triangle, to the dense mesh, over the dense mesh's bounding-box
+    diagonal. Flat: the facets; curved arc and curved pn: the cubic Bezier triangles of
+    ``--geometry curved`` with that ``--edge-tangent`` (app/curved.py), on corner_normal.
+    ``dense``: a PolygonMesh or its DenseSurface."""
+    from app.curved import flat_triangle_point, triangle_point
+    from app.interpolation import triangle_lattice
+    from app.meshio import fan_triangles
+
+    surface = dense if isinstance(dense, DenseSurface) else DenseSurface(dense)
+    tri = fan_triangles(coarse.face_offsets, np.arange(coarse.n_corners))
+    p, n = coarse.vertices[coarse.corner_vertices[tri]], corner_normal[tri]
+    lattice = triangle_lattice(GEOMETRY_LATTICE)
+    out = {}
+    for name, tangent in GEOMETRIES:
+        x = flat_triangle_point(lattice, p) if tangent is None else triangle_point(lattice, p, n, tangent)
+        x = x.reshape(-1, 3)
+        q = surface.closest(x, GEOMETRY_CANDIDATES)[2]
+        out[name] = np.linalg.norm(q - x, axis=1) / max(surface.diagonal, 1e-300)
+    return out
 
 
 def view_directions(k: int) -> list[tuple[float, float]]:
@@ -178,6 +232,7 @@ class Measure:
 
         self.renderer, self.size = renderer, size
         self.dense = dense
+        self.surface = DenseSurface(dense)
         r = compute_normals(dense)
         self.dense_corner_normal = r.corner_normal
         used = np.zeros(dense.n_vertices, dtype=bool)
@@ -217,13 +272,30 @@ class Measure:
         return out
 
 
+def geometry_rows_of(coarse: PolygonMesh, corner_normal: np.ndarray, dense: DenseSurface) -> list[dict]:
+    """The geometric rows of one coarse mesh: its vertices as decimated (quadric error places
+    them off the scan, so that the facets straddle it) and snapped onto the scan's nearest
+    points (engine normals recomputed there), each flat, curved arc and curved pn."""
+    from app.normals import compute_normals
+
+    snapped = PolygonMesh(dense.closest(coarse.vertices)[2], coarse.face_offsets, coarse.corner_vertices)
+    rows = []
+    on_scan = compute_normals(snapped, "angle", None).corner_normal
+    for vertices, mesh, normals in (("decimated", coarse, corner_normal), ("on the scan", snapped, on_scan)):
+        for geometry, d in geometric_errors(mesh, normals, dense).items():
+            rows.append({"faces": coarse.n_faces, "vertices": vertices, "normals": "engine", "geometry": geometry,
+                         "mean": float(d.mean()), "p99": float(np.percentile(d, 99))})  # fmt: skip
+    return rows
+
+
 def measure_mesh(renderer, dense: PolygonMesh, faces, views, size, creases, methods=METHODS,
-                 progress=None) -> list[Row]:  # fmt: skip
-    """The rows of one dense mesh: every face count, normal source and method."""
+                 progress=None) -> tuple[list[Row], list[dict]]:  # fmt: skip
+    """The rows of one dense mesh: every face count, normal source and method; and the
+    geometric rows (geometric_errors, engine normals without a crease) of every face count."""
     from app.normals import compute_normals
 
     m = Measure(renderer, dense, views, size)
-    rows = []
+    rows, geometry_rows = [], []
     for target in faces:
         coarse = decimate(dense, target)
         sources = []
@@ -231,14 +303,15 @@ def measure_mesh(renderer, dense: PolygonMesh, faces, views, size, creases, meth
             r = compute_normals(coarse, "angle", crease)
             sources.append(("engine", crease, r.corner_normal, r.face_sign))
         r = compute_normals(coarse, "angle", None)
-        n = dense_normals_at(coarse.vertices, dense, m.dense_corner_normal)[coarse.corner_vertices]
+        geometry_rows += geometry_rows_of(coarse, r.corner_normal, m.surface)
+        n = dense_normals_at(coarse.vertices, m.surface, m.dense_corner_normal)[coarse.corner_vertices]
         sources.append(("dense", None, n, r.face_sign))
         for name, crease, normals, signs in sources:
             for method, (mean, p95, px) in m.errors(coarse, normals, signs, methods).items():
                 rows.append(Row(coarse.n_faces, name, crease, method, mean, p95, px))
             if progress is not None:
                 progress.update(1)
-    return rows
+    return rows, geometry_rows
 
 
 # ------------------------------------------------------------------ output
@@ -267,7 +340,29 @@ def markdown(results: list[dict]) -> str:
             crease_text = "none" if crease is None else f"{crease:g}"
             pixels = next(iter(by.values()))["pixels"]
             lines.append(f"| {faces:,} | {normals} | {crease_text} | " + " | ".join(cells) + f" | {pixels:,} |")
+        lines += ["", geometry_markdown(res.get("geometry", []))] if res.get("geometry") else []
     return "\n".join(lines) + "\n"
+
+
+def geometry_markdown(rows: list[dict]) -> str:
+    """The geometric rows of one mesh as a table: distance to the dense scan in thousandths
+    of its bounding-box diagonal, mean / 99th percentile, the least mean in bold."""
+    names = [name for name, _ in GEOMETRIES]
+    groups: dict = {}
+    for r in rows:
+        groups.setdefault((r["faces"], r["vertices"]), {})[r["geometry"]] = r
+    lines = ["Distance from the coarse surface to the dense scan (engine normals, no crease; 1/1000 of the "
+             "bounding-box diagonal, mean / 99th percentile), with the vertices as decimated and snapped onto "
+             "the scan:", "",
+             "| faces | vertices | " + " | ".join(names) + " |", "|---:|---|" + "---:|" * len(names)]  # fmt: skip
+    for (faces, vertices), by in groups.items():
+        best = min(by[g]["mean"] for g in by)
+        cells = []
+        for g in names:
+            text = f"{1000 * by[g]['mean']:.2f} / {1000 * by[g]['p99']:.1f}"
+            cells.append(f"**{text}**" if by[g]["mean"] == best else text)
+        lines.append(f"| {faces:,} | {vertices} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
 
 
 def write_outputs(out: Path, results: list[dict]) -> None:
@@ -283,6 +378,15 @@ def write_outputs(out: Path, results: list[dict]) -> None:
             w.writerow([Path(res["file"]).name, res["dense_faces"], r["faces"], r["normals"], crease, r["method"],
                         f"{r['mean_deg']:.4f}", f"{r['p95_deg']:.4f}", r["pixels"]])  # fmt: skip
     with atomic_output(out / "fidelity.csv", "w") as fh:
+        fh.write(buf.getvalue())
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(["file", "dense_faces", "faces", "vertices", "normals", "geometry", "mean", "p99"])
+    for res in results:
+        for r in res.get("geometry", []):
+            w.writerow([Path(res["file"]).name, res["dense_faces"], r["faces"], r["vertices"], r["normals"],
+                        r["geometry"], f"{r['mean']:.6f}", f"{r['p99']:.6f}"])  # fmt: skip
+    with atomic_output(out / "fidelity_geometry.csv", "w") as fh:
         fh.write(buf.getvalue())
     with atomic_output(out / "fidelity.md", "w") as fh:
         fh.write(markdown(results))
@@ -337,7 +441,12 @@ def add_parser(sub) -> None:
     p.add_argument("--views", type=int, default=6, help="views spread over the sphere (default 6)")
     p.add_argument("--size", default=f"{DEFAULT_SIZE[0]}x{DEFAULT_SIZE[1]}", metavar="WxH", help="image size")
     p.add_argument("--crease", default="none,40", metavar="DEG,...", help="engine rows per crease angle (none,40)")
-    p.add_argument("-o", "--output", metavar="DIR", help="also write fidelity.md, fidelity.csv and fidelity.png")
+    p.add_argument(
+        "-o",
+        "--output",
+        metavar="DIR",
+        help="also write fidelity.md, fidelity.csv, fidelity_geometry.csv and fidelity.png",
+    )
     p.add_argument("--json", action="store_true", help="print the results as JSON")
     p.set_defaults(run=run)
 
@@ -357,8 +466,9 @@ def fidelity(paths, faces, views, size, creases, renderer=None, progress=None) -
     renderer = renderer or Renderer()
     results = []
     for path, mesh in zip(paths, meshes):
-        rows = measure_mesh(renderer, mesh, faces, views, size, creases, progress=progress)
-        results.append({"file": str(path), "dense_faces": mesh.n_faces, "rows": [asdict(r) for r in rows]})
+        rows, geometry = measure_mesh(renderer, mesh, faces, views, size, creases, progress=progress)
+        results.append({"file": str(path), "dense_faces": mesh.n_faces, "rows": [asdict(r) for r in rows],
+                        "geometry": geometry})  # fmt: skip
     return results
 
 

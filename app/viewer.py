@@ -112,7 +112,7 @@ class Viewer:
     """The window's state and its frame; keys and mouse change the state."""
 
     def __init__(self, window, size, mesh_path, mode, view, samples, normals_source, up="y", geometry="flat",
-                 materials=None):  # fmt: skip
+                 materials=None, edge_tangent="arc"):  # fmt: skip
         import moderngl
 
         from app.render.camera import orbit_basis
@@ -121,7 +121,7 @@ class Viewer:
 
         self.window = window
         self.ctx = moderngl.create_context(require=330)
-        self.renderer = Renderer(self.ctx)
+        self.renderer = Renderer(self.ctx, edge_tangent=edge_tangent)
         self.composite = program(self.ctx, "composite.vert", "composite.frag")
         self.lines = program(self.ctx, "lines.vert", "lines.frag")
         self.empty_vao = self.ctx.vertex_array(self.composite, [])
@@ -508,7 +508,7 @@ def run(args) -> int:
     window = open_window(size, "phong-revisited")
     try:
         viewer = Viewer(window, glfw.get_framebuffer_size(window), args.mesh, args.mode, view, args.samples,
-                        args.normals, args.up, args.geometry, ViewerMaterials(args))  # fmt: skip
+                        args.normals, args.up, args.geometry, ViewerMaterials(args), args.edge_tangent)  # fmt: skip
         _install_callbacks(window, viewer)
         for k in keys:
             if not viewer.key(k):

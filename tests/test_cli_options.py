@@ -17,6 +17,8 @@ from conftest import REAL_MESHES
         (["bench", "render", "--rounds", "-3"], "--rounds: '-3': expected a whole number >= 1"),
         (["normals", "x.obj", "-o", "y.obj", "--sharp-corners", "maybe"], "--sharp-corners: invalid choice"),
         (["view", "--samples", "0"], "--samples: '0': expected a whole number >= 1"),
+        (["render", "x.obj", "-o", "y.png", "--edge-tangent", "bent"], "--edge-tangent: invalid choice"),
+        (["view", "--edge-tangent", "bent"], "--edge-tangent: invalid choice"),
         (["view", "--exit-after", "0"], "--exit-after: '0': expected a whole number >= 1"),
         ([], "the following arguments are required: COMMAND"),
     ],

@@ -30,14 +30,63 @@ def unit(v):
 
 
 # ---------------------------------------------------------------- the CPU patches
-def test_edge_cubic_of_an_octahedron_edge():
-    """p0 = x, p1 = y, radial normals: w01 = -1, c1 = (1, 1/3, 0), c2 = (1/3, 1, 0), the
-    midpoint (p0 + 3 c1 + 3 c2 + p1) / 8 = (5/8, 5/8, 0): |m| = 0.884, the chord's 0.707."""
+def test_pn_edge_cubic_of_an_octahedron_edge():
+    """p0 = x, p1 = y, radial normals, PN tangents: w01 = -1, c1 = (1, 1/3, 0), c2 = (1/3, 1, 0),
+    the midpoint (p0 + 3 c1 + 3 c2 + p1) / 8 = (5/8, 5/8, 0): |m| = 0.884, the chord's 0.707."""
     p0, p1 = OCTANT[0], OCTANT[1]
-    c1, c2 = edge_controls(p0, p0, p1, p1)
+    c1, c2 = edge_controls(p0, p0, p1, p1, "pn")
     np.testing.assert_allclose(c1, [1, 1 / 3, 0], atol=1e-15)
     np.testing.assert_allclose(c2, [1 / 3, 1, 0], atol=1e-15)
-    np.testing.assert_allclose(edge_cubic(p0, p0, p1, p1, [0.5])[0], [5 / 8, 5 / 8, 0], atol=1e-15)
+    np.testing.assert_allclose(edge_cubic(p0, p0, p1, p1, [0.5], "pn")[0], [5 / 8, 5 / 8, 0], atol=1e-15)
+
+
+def test_arc_edge_cubic_of_an_octahedron_edge_is_the_bezier_quarter_circle():
+    """The same edge with arc tangents: |d| = sqrt 2, |t| = 1, k = 4 / (sqrt 2 + 1), so
+    c1 = (1, 4 (sqrt 2 - 1) / 3, 0), the classical quarter circle's 0.5523; its midpoint is on
+    the unit circle, and no point strays further than that Bezier arc's known 2.7e-4."""
+    p0, p1 = OCTANT[0], OCTANT[1]
+    c1, c2 = edge_controls(p0, p0, p1, p1)
+    kappa = 4 * (np.sqrt(2) - 1) / 3
+    np.testing.assert_allclose(c1, [1, kappa, 0], atol=1e-15)
+    np.testing.assert_allclose(c2, [kappa, 1, 0], atol=1e-15)
+    np.testing.assert_allclose(edge_cubic(p0, p0, p1, p1, [0.5])[0], [np.sqrt(0.5)] * 2 + [0], atol=1e-15)
+    r = np.linalg.norm(edge_cubic(p0, p0, p1, p1, np.linspace(0, 1, 201)), axis=-1)
+    assert np.abs(r - 1).max() < 2.8e-4 and (r >= 1 - 1e-15).all()
+
+
+@pytest.mark.parametrize("degrees", [10, 45, 90, 150])
+def test_arc_edge_cubic_follows_any_circle_with_radial_normals(degrees):
+    """Two points of a circle (random centre, radius and plane) an angle apart, normals
+    radial: the arc cubic's midpoint is on the circle, and it stays within the Bezier arc's
+    error (about 2 (theta / 4)^6 / 27 of the radius: at most 2e-3 at 150 degrees), where the
+    PN cubic strays over ten times further."""
+    rng = np.random.default_rng(degrees)
+    centre, radius = rng.normal(size=3), 0.1 + 3 * rng.random()
+    e1, e2 = np.linalg.qr(rng.normal(size=(3, 2)))[0].T
+    a = np.radians(degrees)
+    n0, n1 = e1, np.cos(a) * e1 + np.sin(a) * e2
+    p0, p1 = centre + radius * n0, centre + radius * n1
+    s = np.linspace(0, 1, 101)
+    err = {
+        k: np.abs(np.linalg.norm(edge_cubic(p0, n0, p1, n1, s, k) - centre, axis=-1) / radius - 1)
+        for k in ("arc", "pn")
+    }
+    assert err["arc"][50] < 1e-12
+    assert err["arc"].max() < 2 * (a / 4) ** 6 / 27 * 1.1 + 1e-13
+    assert err["pn"].max() > 10 * err["arc"].max()
+
+
+def test_edge_tangents_where_the_normal_lies_along_the_edge():
+    """n0 along the edge: its tangent plane holds no direction of the edge, so the end
+    tangent vanishes (c1 = p0) with either rule, and nothing is NaN."""
+    p0, p1 = np.zeros(3), np.array([0.0, 0, 2])
+    n0, n1 = np.array([0.0, 0, 1]), np.array([1.0, 0, 0])
+    for tangent in ("arc", "pn"):
+        c1, c2 = edge_controls(p0, n0, p1, n1, tangent)
+        np.testing.assert_allclose(c1, p0, atol=1e-15)
+        assert np.isfinite(c2).all()
+    with pytest.raises(ValueError, match="expected one of arc, pn"):
+        edge_controls(p0, n0, p1, n1, "bent")
 
 
 def test_edge_cubic_is_perpendicular_to_the_end_normals_and_the_same_both_ways():
@@ -55,10 +104,10 @@ def test_edge_cubic_is_perpendicular_to_the_end_normals_and_the_same_both_ways()
 
 
 def test_bezier_triangle_centre_of_an_octahedron_face():
-    """The six edge controls are the permutations of (1, 1/3, 0): E = 4/9, V = 1/3, so
+    """PN tangents: the six edge controls are the permutations of (1, 1/3, 0): E = 4/9, V = 1/3, so
     b111 = 4/9 + (4/9 - 1/3) / 2 = 1/2 per coordinate, and the centre is
     (3 (1/27) + 3/27 * 8/3 + 6/27 * 1/2) / 3 ... = 4/9 per coordinate."""
-    centre = triangle_point(np.array([[1, 1, 1]]) / 3, OCTANT, OCTANT)[0]
+    centre = triangle_point(np.array([[1, 1, 1]]) / 3, OCTANT, OCTANT, "pn")[0]
     np.testing.assert_allclose(centre, [4 / 9] * 3, atol=1e-15)
 
 
@@ -117,7 +166,7 @@ def _gl():
     )
 
 
-def tessellate_on_gpu(renderer, p, n, mvp=None, viewport=(200.0, 200.0)):
+def tessellate_on_gpu(renderer, p, n, mvp=None, viewport=(200.0, 200.0), tangent="arc"):
     """The triangles the curved program's evaluation shader emits for one patch (3 or 4
     corners p, normals n): (vertices (M, 3) object space, their face parameters (M, 3) l or
     (M, 2) uv), three rows per triangle. Captured by transform feedback (moderngl's own
@@ -127,7 +176,8 @@ def tessellate_on_gpu(renderer, p, n, mvp=None, viewport=(200.0, 200.0)):
     ctx, gl = renderer.ctx, _gl()
     quad = len(p) == 4
     prog = program(ctx, "curved.vert", "curved.frag", tess_control="curved.tesc", tess_evaluation="curved.tese",
-                   defines={"MODE": str(MODES.index("quadratic")), "QUAD": str(int(quad)), "OUT_POSITION": "0"},
+                   defines={"MODE": str(MODES.index("quadratic")), "QUAD": str(int(quad)), "OUT_POSITION": "0",
+                            "EDGE_TANGENT_PN": str(int(tangent == "pn"))},
                    varyings=("f_world", "f_uv" if quad else "f_lambda"))  # fmt: skip
     vbo = ctx.buffer(np.concatenate([p, n], axis=1).astype("f4").tobytes())
     vao = ctx.vertex_array(prog, [(vbo, "3f 3f", "in_position", "in_normal")])
@@ -159,26 +209,45 @@ def tessellate_on_gpu(renderer, p, n, mvp=None, viewport=(200.0, 200.0)):
     return rows[:, :3], rows[:, 3:]
 
 
-def test_gpu_triangle_patch_is_the_cpu_bezier_triangle(renderer):
+@pytest.mark.parametrize("tangent", ["arc", "pn"])
+def test_gpu_triangle_patch_is_the_cpu_bezier_triangle(renderer, tangent):
     rng = np.random.default_rng(3)
     p = np.array([[0.0, 0, 0], [0.8, 0.1, 0.2], [0.2, 0.9, -0.1]])
     n = unit(np.array([0, 0, 1.0]) + 0.5 * rng.normal(size=(3, 3)))
-    x, lam = tessellate_on_gpu(renderer, p, n)
+    x, lam = tessellate_on_gpu(renderer, p, n, tangent=tangent)
     assert len(x) > 30 and np.allclose(lam.sum(axis=1), 1, atol=1e-6)
-    np.testing.assert_allclose(x, triangle_point(lam, p, n), atol=2e-6)
+    np.testing.assert_allclose(x, triangle_point(lam, p, n, tangent), atol=2e-6)
     on_edge = lam[:, 2] == 0  # the edge 0 -> 1: on its cubic
-    np.testing.assert_allclose(x[on_edge], edge_cubic(p[0], n[0], p[1], n[1], lam[on_edge, 1]), atol=2e-6)
+    np.testing.assert_allclose(x[on_edge], edge_cubic(p[0], n[0], p[1], n[1], lam[on_edge, 1], tangent), atol=2e-6)
+    other = "pn" if tangent == "arc" else "arc"
+    assert np.abs(x - triangle_point(lam, p, n, other)).max() > 1e-3  # the two rules differ here
 
 
-def test_gpu_quad_patch_is_the_cpu_coons_patch(renderer):
+@pytest.mark.parametrize("tangent", ["arc", "pn"])
+def test_gpu_quad_patch_is_the_cpu_coons_patch(renderer, tangent):
     rng = np.random.default_rng(4)
     p = np.array([[0.0, 0, 0], [0.9, 0, 0.1], [1.0, 0.8, 0.0], [-0.1, 0.9, 0.2]])
     n = unit(np.array([0, 0, 1.0]) + 0.5 * rng.normal(size=(4, 3)))
-    x, uv = tessellate_on_gpu(renderer, p, n)
+    x, uv = tessellate_on_gpu(renderer, p, n, tangent=tangent)
     assert len(x) > 30
-    np.testing.assert_allclose(x, quad_point(uv, p, n), atol=2e-6)
+    np.testing.assert_allclose(x, quad_point(uv, p, n, tangent), atol=2e-6)
     on_edge = uv[:, 1] == 1  # the edge 3 -> 2
-    np.testing.assert_allclose(x[on_edge], edge_cubic(p[3], n[3], p[2], n[2], uv[on_edge, 0]), atol=2e-6)
+    np.testing.assert_allclose(x[on_edge], edge_cubic(p[3], n[3], p[2], n[2], uv[on_edge, 0], tangent), atol=2e-6)
+
+
+def test_gpu_edge_tangent_where_the_normal_lies_along_the_edge(renderer):
+    """A corner normal along one of its edges: the shader's guard gives the CPU's finite
+    patch (no NaN vertex)."""
+    p = np.array([[0.0, 0, 0], [1.0, 0, 0], [0.0, 1, 0]])
+    n = np.array([[1.0, 0, 0], [0, 0, 1.0], [0, 0, 1.0]])
+    x, lam = tessellate_on_gpu(renderer, p, n)
+    assert np.isfinite(x).all()
+    np.testing.assert_allclose(x, triangle_point(lam, p, n), atol=2e-6)
+
+
+def test_renderer_refuses_an_unknown_edge_tangent_in_one_line():
+    with pytest.raises(PhongError, match=r"^--edge-tangent 'bent': expected one of arc, pn$"):
+        Renderer(ctx=types.SimpleNamespace(version_code=410), edge_tangent="bent")
 
 
 def _edge_vertices(lam, i, j):
@@ -309,20 +378,24 @@ def test_no_cracks_in_a_closed_curved_mesh(renderer, model, size):
 
 
 def test_a_sphere_with_radial_normals_tessellates_onto_the_sphere(renderer):
-    """Icosphere 1 (80 faces) with its radial normals: every rendered point of the curved
-    surface within the CPU patches' own distance from the unit sphere (0.0063 here), ten
-    times closer than the flat facets (0.066)."""
+    """Icosphere 1 (80 faces) with its radial normals: the rendered points of the curved
+    surface (all but the few per thousand nearest the silhouette, where an edge seen end-on
+    gets few segments, so the flat pieces between them cut a little into the depth) within
+    the CPU patches' own distance from the unit sphere (0.0017 here with arc tangents, 0.0063
+    with PN's), and every one over twenty times closer than the flat facets (0.066)."""
     mesh, v = icosphere(1)
     normals = v[mesh.corner_vertices]
     tri = v[np.asarray(mesh.corner_vertices).reshape(-1, 3)]
-    cpu = np.abs(np.linalg.norm(triangle_point(triangle_lattice(24), tri, tri), axis=-1) - 1).max()
+    cpu = {k: np.abs(np.linalg.norm(triangle_point(triangle_lattice(24), tri, tri, k), axis=-1) - 1).max()
+           for k in ("arc", "pn")}  # fmt: skip
+    assert cpu["arc"] < 0.3 * cpu["pn"], cpu
     errors = {}
     for geometry in ("flat", "curved"):
         f, _ = render_closed(renderer, mesh, normals, 400, geometry)
         p = f.position[f.coverage == 1]  # world: the unit sphere
-        errors[geometry] = np.abs(np.linalg.norm(p, axis=1) - 1).max()
-    assert errors["curved"] < cpu + 1e-3, (errors, cpu)
-    assert errors["curved"] < 0.15 * errors["flat"], errors
+        errors[geometry] = np.abs(np.linalg.norm(p, axis=1) - 1)
+    assert np.quantile(errors["curved"], 0.999) < cpu["arc"] + 1e-3, cpu
+    assert errors["curved"].max() < 0.05 * errors["flat"].max()
 
 
 def test_the_curved_sphere_bulges_out_to_its_disk(renderer):
@@ -340,3 +413,24 @@ def test_the_curved_sphere_bulges_out_to_its_disk(renderer):
     assert abs(covers["curved"].sum() / disk - 1) < 0.01
     assert covers["flat"].sum() < 0.97 * disk
     assert (covers["flat"] & ~covers["curved"]).sum() < 0.002 * disk
+
+
+def test_render_command_edge_tangent_reaches_the_curved_geometry(tmp_path):
+    """``render --geometry curved``: --edge-tangent pn covers fewer pixels than the default arc
+    on a coarse sphere (PN's shorter tangents bulge less), and flat fewer still."""
+    from cli_helpers import run
+
+    from app.render.images import read_image
+
+    mesh, v = icosphere(0)
+    path = tmp_path / "ico.obj"
+    faces = mesh.corner_vertices.reshape(-1, 3) + 1
+    path.write_text("".join(f"v {x} {y} {z}\n" for x, y, z in v) + "".join(f"f {a} {b} {c}\n" for a, b, c in faces))
+    covered = {}
+    for name, extra in (("arc", []), ("pn", ["--edge-tangent", "pn"]), ("flat", None)):
+        out = tmp_path / f"{name}.png"
+        args = ["--geometry", "curved", *extra] if extra is not None else []
+        p = run("render", path, "-o", out, "--size", "160x160", *args)
+        assert p.returncode == 0, p.stderr
+        covered[name] = int((read_image(out)[..., 3] > 0.5).sum())
+    assert covered["flat"] < covered["pn"] < covered["arc"], covered

@@ -86,7 +86,16 @@ def test_json_schema_and_rows(tmp_path):
     p = subprocess.run(cmd, capture_output=True, text=True, check=True)
     data = json.loads(p.stdout)
     (mesh,) = data["meshes"]
-    assert set(mesh) == {"file", "dense_faces", "rows"} and mesh["dense_faces"] == 5120
+    assert set(mesh) == {"file", "dense_faces", "rows", "geometry"} and mesh["dense_faces"] == 5120
+    geometry = mesh["geometry"]
+    assert all(set(r) == {"faces", "vertices", "normals", "geometry", "mean", "p99"} for r in geometry)
+    assert sorted((r["faces"] > 400, r["vertices"], r["geometry"]) for r in geometry) == sorted(
+        (big, v, g)
+        for big in (False, True)
+        for v in ("decimated", "on the scan")
+        for g in ("flat", "curved arc", "curved pn")
+    )
+    assert all(0 < r["mean"] <= r["p99"] < 0.1 for r in geometry)
     rows = mesh["rows"]
     keys = {"faces", "normals", "crease", "method", "mean_deg", "p95_deg", "pixels"}
     assert all(set(r) == keys for r in rows)
@@ -95,9 +104,32 @@ def test_json_schema_and_rows(tmp_path):
     assert {r["method"] for r in rows} == {"flat", "linear", "quadratic", "pn"}
     assert all(abs(r["faces"] - 200) <= 4 or abs(r["faces"] - 800) <= 4 for r in rows)
     assert all(0 <= r["mean_deg"] <= r["p95_deg"] < 90 and r["pixels"] > 1000 for r in rows)
-    for name in ("fidelity.md", "fidelity.csv", "fidelity.png"):
+    for name in ("fidelity.md", "fidelity.csv", "fidelity_geometry.csv", "fidelity.png"):
         assert (out / name).stat().st_size > 100
     assert len((out / "fidelity.csv").read_text().splitlines()) == len(rows) + 1
+    assert len((out / "fidelity_geometry.csv").read_text().splitlines()) == len(geometry) + 1
+    assert "Distance from the coarse surface to the dense scan" in (out / "fidelity.md").read_text()
+
+
+def test_geometric_errors_against_a_dense_sphere():
+    """Icosphere 1 with radial normals against icosphere 5 (its facets within 2e-4 of the
+    unit sphere; bounding-box diagonal 2 sqrt 3 ... of the used vertices): the flat distance
+    is | |x| - 1 | of the lattice points over the diagonal, to the dense facets' sag; the
+    curved arc surface is the closest, then pn, then flat; the mesh against itself is 0."""
+    from app.curved import flat_triangle_point
+    from app.fidelity import GEOMETRY_LATTICE, geometric_errors
+    from app.interpolation import triangle_lattice
+
+    dense, coarse = icosphere(5), icosphere(1)
+    radial = unit(coarse.vertices[coarse.corner_vertices])
+    d = geometric_errors(coarse, radial, dense)
+    diagonal = np.linalg.norm(np.ptp(dense.vertices, axis=0))
+    x = flat_triangle_point(triangle_lattice(GEOMETRY_LATTICE), coarse.vertices[coarse.corner_vertices.reshape(-1, 3)])
+    np.testing.assert_allclose(d["flat"], np.abs(np.linalg.norm(x.reshape(-1, 3), axis=1) - 1) / diagonal,
+                               atol=2e-4 / diagonal)  # fmt: skip
+    assert d["curved arc"].mean() < 0.5 * d["curved pn"].mean() < 0.5 * d["flat"].mean()
+    same = geometric_errors(dense, unit(dense.vertices[dense.corner_vertices]), dense)
+    assert same["flat"].max() < 1e-12
 
 
 def write_binary_ply(path, v, f):

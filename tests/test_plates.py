@@ -97,17 +97,18 @@ def test_plates_command_writes_every_file(plates_run):
 
 
 def test_the_curved_panels_follow_the_dense_silhouette_and_shading(plates_run):
-    """Issue 14: the curved geometry's outline is far closer to the dense reference's than
-    the facets' (at the committed 480 px, 0.32 of flat on Plate A, 0.15 on Plate B), and its
-    shading no worse than the quadratic panel's. The three flat-geometry panels share one
-    outline."""
+    """Issue 14: the curved geometry's outline is within the issue's 0.3 of the facets'
+    mismatch with the dense reference (arc edge tangents: 0.14 on both plates at this 200 px,
+    0.19 and 0.17 at the committed 480 px; PN tangents would give 0.40 and 0.20 here), and
+    its shading no worse than the quadratic panel's. The three flat-geometry panels share
+    one outline."""
     out, _ = plates_run
     summary = json.loads((out / "plates.json").read_text())
     for plate in ("plate_a", "plate_b"):
         s = summary[plate]
         flat = s["silhouette_mismatch_flat"]
         assert flat > 0.01 and s["silhouette_mismatch_linear"] == s["silhouette_mismatch_quadratic"] == flat
-        assert s["silhouette_mismatch_curved"] < 0.5 * flat, (plate, s)
+        assert s["silhouette_mismatch_curved"] < 0.3 * flat, (plate, s)
         assert s["rmse_curved"] <= s["rmse_quadratic"], (plate, s)
         assert s["pixels_curved"] > s["pixels"]
 

@@ -101,6 +101,14 @@ def add_geometry_argument(p) -> None:
         "patch of its edge cubics, through the corners perpendicular to their normals; OpenGL 4 tessellation; "
         "modes linear, quadratic and pn)",
     )
+    p.add_argument(
+        "--edge-tangent",
+        choices=("arc", "pn"),
+        default="arc",
+        help="the curved geometry's edge cubics: arc (default: end tangents |d| / cos^2(phi / 2) long, a circular arc "
+        "where both ends' normals are radial) or pn (the edge projected into the tangent plane, as curved PN "
+        "triangles)",
+    )
 
 
 def add_view_arguments(p) -> None:
@@ -240,7 +248,7 @@ def run(args) -> int:
         renderer = ScanlineRenderer()
     else:
         below = LINEAR_BELOW if args.linear_below is None else args.linear_below
-        renderer = Renderer(occluded=args.occluded, linear_below=below)
+        renderer = Renderer(occluded=args.occluded, linear_below=below, edge_tangent=args.edge_tangent)
         renderer.check_geometry(geometry_kind, args.mode)
     renderer.check_target(size, args.samples, (args.aov,))
     mesh = load_mesh_reporting(args.mesh)

@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from app.curved import EDGE_TANGENTS
 from app.errors import PhongError
 from app.render import AOVS, MODES
 from app.render.camera import Camera, gl_bytes
@@ -162,11 +163,18 @@ class Renderer:
     first use, so every mode interpolates only what it needs. ``occluded``: what a curved
     mode shows where its field faces away from the viewer: "field" (the default, the paper's
     formula as it is) or "linear" (the fold remedy of issue 10); see shaders/phong.frag.
+    ``edge_tangent``: the end tangents of ``--geometry curved``'s edge cubics, "arc" (the
+    default) or "pn" (app/curved.py).
     """
 
-    def __init__(self, ctx=None, occluded: str = "field", linear_below: float = LINEAR_BELOW):
+    def __init__(
+        self, ctx=None, occluded: str = "field", linear_below: float = LINEAR_BELOW, edge_tangent: str = "arc"
+    ):
         if occluded not in OCCLUDED:
             raise PhongError(f"--occluded {occluded!r}: expected one of {', '.join(OCCLUDED)}")
+        if edge_tangent not in EDGE_TANGENTS:
+            raise PhongError(f"--edge-tangent {edge_tangent!r}: expected one of {', '.join(EDGE_TANGENTS)}")
+        self.edge_tangent = edge_tangent
         if not (np.isfinite(linear_below) and 0 <= linear_below <= 180):
             raise PhongError(f"--linear-below {linear_below}: expected an angle in degrees between 0 and 180")
         self.occluded = occluded
@@ -224,9 +232,10 @@ class Renderer:
     def curved_program(self, primitive: str, mode: str, aovs: tuple[str, ...] = AOVS):
         """The ``--geometry curved`` program for "tri" or "quad" patches in ``mode``
         (shaders/curved.*)."""
-        key = ("curved_" + primitive, mode, self.occluded, aovs)
+        key = ("curved_" + primitive, mode, self.occluded, aovs, self.edge_tangent)
         if key not in self._programs:
             defines = {"MODE": str(MODES.index(mode)), "QUAD": "1" if primitive == "quad" else "0"}
+            defines["EDGE_TANGENT_PN"] = "1" if self.edge_tangent == "pn" else "0"
             defines.update({f"OUT_{name.upper()}": str(i) for i, name in enumerate(aovs)})
             if self.occluded == "linear":
                 defines["OCCLUDED_LINEAR"] = "1"
