@@ -94,6 +94,13 @@ class ShadingGeometry:
         q = self._quad_corners
         return np.concatenate([self._tri, q[:, [0, 1, 2]], q[:, [0, 2, 3]]]) if len(q) else self._tri
 
+    def hidden_side(self) -> str | None:
+        """The side ("back" or "front") of the drawn triangles that no eye outside the bounding
+        sphere can see, or None where both can be seen (:func:`hidden_side`)."""
+        q = self._quad_corners
+        tri = np.concatenate([self._tri, q[:, QUAD_TRIANGLES].reshape(-1, 3)]) if len(q) else self._tri
+        return self._cached("hidden side", lambda: hidden_side(self._p, self._vertex, tri))
+
     @property
     def uv(self) -> dict | None:
         """(M k, 2) float32 texture coordinates of each primitive array's corners ("tri",
@@ -224,6 +231,56 @@ def _corner_arrays(p, n, tri, mode, linear_below):
 
 #: The two triangles of each quad in the corners pipeline: phong_quad.geom's strip 0 1 3 2.
 QUAD_TRIANGLES = np.array([0, 1, 3, 3, 1, 2])
+
+
+def hidden_side(p: np.ndarray, vertex: np.ndarray, tri: np.ndarray) -> str | None:
+    """The side of triangles ``tri`` (T, 3) corner ids (positions ``p``, mesh vertex of each
+    corner ``vertex``) that is never the first surface a ray meets from outside them all:
+    "back" where they form closed surfaces each wound outwards (positive volume), "front"
+    where each is wound inwards, None otherwise (a boundary edge, an edge used by more than
+    two triangles or twice the same way, a degenerate triangle, a flat closed surface, or
+    surfaces wound differently).
+
+    Why it is exact: a ray from outside every surface first crosses one of them from its
+    outside to its inside, and outwards winding makes that crossing front facing, whatever
+    the surfaces do behind it (nested, intersecting). Culling that side (glCullFace) then
+    changes no pixel where the eye is outside the surfaces and nothing is clipped by the
+    near plane (``Renderer.draw`` checks the bounding sphere). It matters most with MSAA on
+    llvmpipe, which shades every sample-covered 4x4 block of a multisampled draw even where
+    the early depth test rejects all its samples (one-sample draws skip those)."""
+    if len(tri) == 0:
+        return None
+    v = np.asarray(vertex)[tri].astype(np.int64)  # (T, 3) mesh vertices
+    if ((v[:, 0] == v[:, 1]) | (v[:, 1] == v[:, 2]) | (v[:, 2] == v[:, 0])).any():
+        return None
+    n_vertices = int(v.max()) + 1
+    a, b = v.reshape(-1), v[:, [1, 2, 0]].reshape(-1)  # directed edge k: a[k] -> b[k]
+    code = a * n_vertices + b
+    order = np.argsort(code, kind="stable")
+    sorted_code = code[order]
+    if (sorted_code[1:] == sorted_code[:-1]).any():  # an edge used twice the same way
+        return None
+    reverse = b * n_vertices + a
+    at = np.minimum(np.searchsorted(sorted_code, reverse), len(code) - 1)
+    if (sorted_code[at] != reverse).any():  # a boundary edge (or one used by three triangles)
+        return None
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    t = len(tri)
+    across = coo_matrix((np.ones(len(code), dtype=np.int8), (np.arange(len(code)) // 3, order[at] // 3)), shape=(t, t))
+    k, label = connected_components(across, directed=False)
+    q = p[tri].astype(np.float64)
+    six_volume = np.einsum("ij,ij->i", q[:, 0], np.cross(q[:, 1], q[:, 2]))  # of each tetrahedron with the origin
+    volume = np.bincount(label, six_volume, minlength=k)
+    size = np.bincount(label, np.abs(six_volume), minlength=k)
+    if not (np.abs(volume) > 1e-6 * size).all():  # a flat closed surface: no inside
+        return None
+    if (volume > 0).all():
+        return "back"
+    if (volume < 0).all():
+        return "front"
+    return None
 
 
 def _quad_corner_arrays(p, n, quads, mode) -> np.ndarray:
