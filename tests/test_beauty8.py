@@ -11,7 +11,7 @@ from app.normals import compute_normals
 from app.render.camera import orbit
 from app.render.geometry import shading_geometry
 from app.render.lights import Rig
-from app.render.renderer import unpremultiply8
+from app.render.renderer import screen_rect, unpremultiply8
 
 
 @pytest.mark.parametrize("background", [(0.0, 0.0, 0.0, 0.0), (0.2, 0.5, 0.9, 1.0), (1.0, 0.3, 0.0, 0.4)])
@@ -59,3 +59,33 @@ def test_unpremultiply8_divides_by_coverage_and_flips_rows():
     np.testing.assert_array_equal(out[0], [[255, 255, 255, 255], [40, 80, 120, 64]])
     over = unpremultiply8(raw, (1.0, 0.0, 0.0, 1.0))
     np.testing.assert_array_equal(over[1], [[227, 50, 0, 255], [255, 0, 0, 255]])
+
+
+@pytest.mark.parametrize("samples", [1, 4])
+def test_only_the_bounding_spheres_pixels_are_drawn_and_the_rest_is_background(renderer, samples):
+    """render_beauty8 clears, draws, resolves and reads only ``screen_rect``'s pixels: the
+    image is the whole frame's, whatever the target held before (another view's frame)."""
+    mesh = load_mesh(REAL_MESHES / "spot.obj")
+    r = compute_normals(mesh)
+    g = shading_geometry(mesh, r.corner_normal, r.face_sign)
+    scene = renderer.scene(g)
+    size = (300, 200)
+    try:
+        for view, zoom, projection in [((30, 20), 1.0, "perspective"), ((200, -60), 2.5, "perspective"),
+                                       ((10, 80), 1.5, "orthographic")]:  # fmt: skip
+            for background in [(0.0, 0.0, 0.0, 0.0), (1.0, 0.3, 0.0, 0.4)]:
+                rig = Rig(background=background)
+                other = orbit(g.centre, g.radius, 100, 10, size[0] / size[1], zoom=3.0)
+                renderer.render_beauty8(scene, other, "quadratic", size, rig, samples=samples)  # leaves its pixels
+                camera = orbit(g.centre, g.radius, *view, size[0] / size[1], zoom=zoom, projection=projection)
+                rect = screen_rect(g.object_camera(camera), size)
+                if view == (30, 20):  # framed: the sphere leaves the frame's sides out
+                    assert (rect[2] - rect[0]) * (rect[3] - rect[1]) < 0.8 * 300 * 200
+                got = renderer.render_beauty8(scene, camera, "quadratic", size, rig, samples=samples)
+                full = renderer.render_to(scene, camera, "quadratic", size, rig, samples, aovs=("beauty",),
+                                          formats=("f1",))  # fmt: skip
+                raw = np.empty((200, 300, 4), dtype=np.uint8)
+                full.read_into(raw, components=4, attachment=0, dtype="f1")
+                np.testing.assert_array_equal(got, unpremultiply8(raw, background))
+    finally:
+        scene.release()

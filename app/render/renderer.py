@@ -14,6 +14,7 @@ import numpy as np
 from app.errors import PhongError
 from app.render import AOVS, MODES
 from app.render.camera import Camera, gl_bytes
+from app.render.context import blit_framebuffer
 from app.render.geometry import QUAD_TRIANGLES, ShadingGeometry
 from app.render.lights import Rig
 from app.render.shaders import program, set_uniforms
@@ -454,9 +455,10 @@ class Renderer:
         straight alpha over the background, top row first.
 
         Drawn into an RGBA8 target (what an 8-bit file keeps; ``render`` keeps half floats),
-        resolved on the GPU, read back into one preallocated array and un-premultiplied and
-        composited in 8-bit rows a few at a time (``unpremultiply8``), so the read-back
-        allocates about two bytes per pixel per channel, not the float path's dozens.
+        only within the pixels the bounding sphere can cover (``screen_rect``), resolved on
+        the GPU, read back and un-premultiplied and composited in 8 bits (``straighten8``),
+        the rest of the frame the background, so the read-back allocates about two bytes
+        per pixel per channel, not the float path's dozens.
         Against ``render``'s beauty rounded to 8 bits: within a level where the mesh covers
         a pixel (that path rounds to half floats first: a few per cent of values, those
         near a half level, round the other way). On an edge pixel of coverage a: each
@@ -466,13 +468,23 @@ class Renderer:
         within a (1 / a + 1.5) <= 2.5 levels (tests/test_beauty8.py). PNG keeps 8 bits."""
         rig = rig or Rig()
         self.check_geometry(geometry, mode)
-        resolve = self.render_to(
-            scene, camera, mode, size, rig, samples, pipeline, aovs=("beauty",), formats=("f1",), geometry=geometry
-        )
         w, h = size
-        raw = np.empty((h, w, 4), dtype=np.uint8)
-        resolve.read_into(raw, components=4, attachment=0, dtype="f1")
-        return unpremultiply8(raw, rig.background)
+        # Only the pixels the bounding sphere can cover are cleared, drawn, resolved, read
+        # and un-premultiplied (a sphere framed in 16:9 leaves 44% of the frame out); the
+        # rest is the background. The curved geometry's patches may bulge past the sphere.
+        rect = screen_rect(scene.geometry.object_camera(camera), size) if geometry == "flat" else None
+        resolve = self.render_to(
+            scene, camera, mode, size, rig, samples, pipeline, aovs=("beauty",), formats=("f1",), geometry=geometry,
+            rect=rect,
+        )  # fmt: skip
+        x0, y0, x1, y1 = rect or (0, 0, w, h)
+        region = np.empty((y1 - y0, x1 - x0, 4), dtype=np.uint8)
+        resolve.read_into(region, viewport=(x0, y0, x1 - x0, y1 - y0), components=4, attachment=0, dtype="f1")
+        straighten8(region, rig.background)
+        out = np.empty((h, w, 4), dtype=np.uint8)
+        out.view(np.uint32).fill(background8(rig.background).view(np.uint32)[0])  # a memset, not a broadcast
+        out[h - y1 : h - y0, x0:x1] = region[::-1]  # top row first
+        return out
 
     def render_to(
         self,
@@ -489,14 +501,22 @@ class Renderer:
         formats=None,
         geometry="flat",
         material=None,
+        rect=None,
     ):
         """Render into the cached offscreen target ``tag`` and resolve it on the GPU; the
         single-sample framebuffer with one attachment per AOV in ``aovs`` (beauty
         premultiplied by coverage; normal; position), in that order.
-        ``overlay(camera)``, if given, draws more (the viewer's lines) before the resolve."""
+        ``overlay(camera)``, if given, draws more (the viewer's lines) before the resolve.
+        ``rect`` (x0, y0, x1, y1), window pixels with y up: clear, draw and resolve only
+        those (``screen_rect``); the target's other pixels keep what they held."""
         draw, resolve, pairs = self.target(tuple(size), samples, tag, aovs, formats)
         draw.use()
-        draw.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
+        if rect is not None:
+            x0, y0, x1, y1 = rect
+            draw.scissor = (x0, y0, x1 - x0, y1 - y0)
+            draw.clear(0.0, 0.0, 0.0, 0.0, depth=1.0, viewport=draw.scissor)
+        else:
+            draw.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
         if overlay is not None:
             # Overlay lines lie on the surface, so their depth equals its depth up to how
             # each rasterizes: push the surface back by its own depth slope plus a few units
@@ -507,10 +527,16 @@ class Renderer:
             self.draw(scene, camera, mode, rig, pipeline, aovs, geometry=geometry, material=material)
         finally:
             self.ctx.polygon_offset = (0.0, 0.0)
+            if rect is not None:
+                draw.scissor = None  # the blit too would keep to it
         if overlay is not None:
             overlay(camera)
+        blit = blit_framebuffer(self.ctx) if rect is not None else None
         for dst, src in pairs:
-            self.ctx.copy_framebuffer(dst, src)
+            if blit is not None:
+                blit(dst, src, rect)
+            else:
+                self.ctx.copy_framebuffer(dst, src)
         return resolve
 
     def _read(self, fbo, size, rig: Rig, geometry: ShadingGeometry, aovs: tuple[str, ...]) -> Frame:
@@ -541,19 +567,56 @@ class Renderer:
         return frame
 
 
-def unpremultiply8(raw: np.ndarray, background=(0.0, 0.0, 0.0, 0.0)) -> np.ndarray:
-    """(H, W, 4) uint8 straight-alpha image, top row first, from ``raw``: (H, W, 4) uint8
-    colour premultiplied by coverage as GL reads it back (bottom row first), composited over
-    ``background`` (straight RGBA in [0, 1]), each value rounded to nearest.
+def screen_rect(camera: Camera, size: tuple[int, int], radius: float = 1.001) -> tuple[int, int, int, int] | None:
+    """(x0, y0, x1, y1): the window pixels (y up, x1 and y1 past the end, clamped to the
+    frame, two pixels spare) that a sphere of ``radius`` about the origin can cover seen by
+    ``camera``: in a geometry's object space the bounding sphere, radius 1, with a margin
+    for float32. None where the sphere reaches the eye's plane (it could cover the whole
+    frame) or covers no pixel."""
+    w, h = size
+    c = camera.view @ np.array([0.0, 0.0, 0.0, 1.0])
+    p = camera.projection
+    depth = -c[2]  # in front of the eye
+    spans = []
+    for axis, pixels in ((0, w), (1, h)):
+        if camera.is_orthographic:
+            ndc = p[axis, axis] * np.array([c[axis] - radius, c[axis] + radius]) + p[axis, 3]
+        else:
+            if not depth > radius:
+                return None
+            # the planes through the eye tangent to the sphere, containing the other axis
+            centre, half = np.arctan2(c[axis], depth), np.arcsin(radius / np.hypot(c[axis], depth))
+            if not abs(centre) + half < np.pi / 2:
+                return None
+            ndc = p[axis, axis] * np.tan([centre - half, centre + half]) - p[axis, 2]
+        lo, hi = (ndc + 1) / 2 * pixels
+        spans.append((max(int(np.floor(lo)) - 2, 0), min(int(np.ceil(hi)) + 2, pixels)))
+    (x0, x1), (y0, y1) = spans
+    if x0 >= x1 or y0 >= y1:
+        return None
+    return x0, y0, x1, y1
 
-    Only the pixels that need it are touched: a covered pixel (alpha 255) is already
-    straight, an empty one (alpha 0) is transparent black or the background, and only the
-    edge pixels between (a few per cent of a frame) are divided, in float32."""
-    out = raw[::-1].copy()  # top row first; the one image-sized allocation
-    flat = out.reshape(-1, 4)
+
+def background8(background) -> np.ndarray:
+    """(4,) uint8: what an 8-bit image holds where no mesh is: the background rounded to
+    nearest where it has any alpha, transparent black otherwise (``unpremultiply8``)."""
+    bg = np.asarray(background, dtype=np.float32)
+    if bg[3] > 0:
+        return np.rint(np.clip(bg, 0, 1) * 255).astype(np.uint8)
+    return np.zeros(4, dtype=np.uint8)
+
+
+def straighten8(pixels: np.ndarray, background=(0.0, 0.0, 0.0, 0.0)) -> None:
+    """In place, on (..., 4) C-contiguous uint8 pixels with colour premultiplied by coverage:
+    straight colour composited over ``background`` (straight RGBA in [0, 1]), each value
+    rounded to nearest. Only the pixels that need it are touched: a covered pixel (alpha
+    255) is already straight, an empty one (alpha 0) is transparent black or the
+    background, and only the edge pixels between (a few per cent of a frame) are divided,
+    in float32."""
+    flat = pixels.reshape(-1, 4)
     alpha = flat[:, 3]
     bg = np.asarray(background, dtype=np.float32)
-    edge = np.flatnonzero((alpha != 0) & (alpha != 255))
+    edge = np.flatnonzero((alpha - np.uint8(1)) < np.uint8(254))  # 1..254: 0 and 255 wrap past it
     px = flat[edge].astype(np.float32) * (1 / 255)  # premultiplied colour, coverage
     cover = px[:, 3:]
     behind = bg[3] * (1 - cover)  # how much of the background shows
@@ -561,7 +624,15 @@ def unpremultiply8(raw: np.ndarray, background=(0.0, 0.0, 0.0, 0.0)) -> np.ndarr
     rgb = (px[:, :3] + bg[:3] * behind) / a
     flat[edge] = np.rint(np.clip(np.concatenate([rgb, a], axis=1), 0, 1) * 255).astype(np.uint8)
     if bg[3] > 0:
-        flat[alpha == 0] = np.rint(np.clip(bg, 0, 1) * 255).astype(np.uint8)
+        flat[alpha == 0] = background8(bg)
+
+
+def unpremultiply8(raw: np.ndarray, background=(0.0, 0.0, 0.0, 0.0)) -> np.ndarray:
+    """(H, W, 4) uint8 straight-alpha image, top row first, from ``raw``: (H, W, 4) uint8
+    colour premultiplied by coverage as GL reads it back (bottom row first), composited over
+    ``background`` (straight RGBA in [0, 1]), each value rounded to nearest (``straighten8``)."""
+    out = raw[::-1].copy()  # top row first; the one image-sized allocation
+    straighten8(out, background)
     return out
 
 
