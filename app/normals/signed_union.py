@@ -89,3 +89,14 @@ def number_components(root):
         else:
             number[x] = number[root[x]]
     return number, count
+
+
+@njit(cache=True, nogil=True)
+def components(n, a, b):
+    """(n,) int64 component number of every node of the graph with edges a[k] - b[k], and
+    the number of components, numbered as ``number_components`` does."""
+    parent, rel, conflict = new_forest(n)
+    for k in range(a.shape[0]):
+        union(parent, rel, conflict, a[k], b[k], 0)
+    root, _ = flatten(parent, rel)
+    return number_components(root)

@@ -264,12 +264,9 @@ def hidden_side(p: np.ndarray, vertex: np.ndarray, tri: np.ndarray) -> str | Non
     at = np.minimum(np.searchsorted(sorted_code, reverse), len(code) - 1)
     if (sorted_code[at] != reverse).any():  # a boundary edge (or one used by three triangles)
         return None
-    from scipy.sparse import coo_matrix
-    from scipy.sparse.csgraph import connected_components
+    from app.normals.signed_union import components  # scipy's csgraph costs 16 MB to import
 
-    t = len(tri)
-    across = coo_matrix((np.ones(len(code), dtype=np.int8), (np.arange(len(code)) // 3, order[at] // 3)), shape=(t, t))
-    k, label = connected_components(across, directed=False)
+    label, k = components(len(tri), np.arange(len(code)) // 3, order[at] // 3)
     q = p[tri].astype(np.float64)
     six_volume = np.einsum("ij,ij->i", q[:, 0], np.cross(q[:, 1], q[:, 2]))  # of each tetrahedron with the origin
     volume = np.bincount(label, six_volume, minlength=k)
