@@ -255,20 +255,26 @@ def hidden_side(p: np.ndarray, vertex: np.ndarray, tri: np.ndarray) -> str | Non
         return None
     n_vertices = int(v.max()) + 1
     a, b = v.reshape(-1), v[:, [1, 2, 0]].reshape(-1)  # directed edge k: a[k] -> b[k]
-    code = a * n_vertices + b
-    order = np.argsort(code, kind="stable")
+    code, reverse = a * n_vertices + b, b * n_vertices + a
+    order, order_reverse = np.argsort(code), np.argsort(reverse)
     sorted_code = code[order]
     if (sorted_code[1:] == sorted_code[:-1]).any():  # an edge used twice the same way
         return None
-    reverse = b * n_vertices + a
-    at = np.minimum(np.searchsorted(sorted_code, reverse), len(code) - 1)
-    if (sorted_code[at] != reverse).any():  # a boundary edge (or one used by three triangles)
+    if not np.array_equal(sorted_code, reverse[order_reverse]):  # a boundary edge (or one used thrice)
         return None
+    twin = np.empty_like(order)
+    twin[order_reverse] = order  # the half-edge running back along each one
     from app.normals.signed_union import components  # scipy's csgraph costs 16 MB to import
 
-    label, k = components(len(tri), np.arange(len(code)) // 3, order[at] // 3)
-    q = p[tri].astype(np.float64)
-    six_volume = np.einsum("ij,ij->i", q[:, 0], np.cross(q[:, 1], q[:, 2]))  # of each tetrahedron with the origin
+    label, k = components(len(tri), np.arange(len(code)) // 3, twin // 3)
+    q = p[tri]
+    x, y, z = (q[..., axis].astype(np.float64) for axis in range(3))  # (T, 3) each
+    # six times the signed volume of each triangle's tetrahedron with the origin
+    six_volume = (
+        x[:, 0] * (y[:, 1] * z[:, 2] - z[:, 1] * y[:, 2])
+        + y[:, 0] * (z[:, 1] * x[:, 2] - x[:, 1] * z[:, 2])
+        + z[:, 0] * (x[:, 1] * y[:, 2] - y[:, 1] * x[:, 2])
+    )
     volume = np.bincount(label, six_volume, minlength=k)
     size = np.bincount(label, np.abs(six_volume), minlength=k)
     if not (np.abs(volume) > 1e-6 * size).all():  # a flat closed surface: no inside
