@@ -268,7 +268,8 @@ class Renderer:
         ``aovs`` to its attachments 0, 1, ... in that order. Where the mesh's triangles form
         closed surfaces wound alike and the camera sees them from outside with nothing cut
         by the near plane, the side no ray can reach first is culled (``hidden_side``:
-        the same pixels, and on llvmpipe a 4x MSAA draw of a closed mesh about 1.8x faster);
+        the same pixels but for the odd silhouette pixel where a back face tied the front one
+        in depth and won, and on llvmpipe a 4x MSAA draw of a closed mesh about 1.8x faster);
         ``Renderer(cull_hidden=False)`` draws both sides always.
 
         pipeline "phong" draws triangles, triangle pairs and quads through the geometry
