@@ -15,6 +15,7 @@ from app.curved import EDGE_TANGENTS
 from app.errors import PhongError
 from app.render import AOVS, MODES
 from app.render.camera import Camera, gl_bytes
+from app.render.context import blit_framebuffer
 from app.render.geometry import QUAD_TRIANGLES, ShadingGeometry
 from app.render.lights import Rig
 from app.render.shaders import program, set_uniforms
@@ -168,7 +169,12 @@ class Renderer:
     """
 
     def __init__(
-        self, ctx=None, occluded: str = "field", linear_below: float = LINEAR_BELOW, edge_tangent: str = "arc"
+        self,
+        ctx=None,
+        occluded: str = "field",
+        linear_below: float = LINEAR_BELOW,
+        edge_tangent: str = "arc",
+        cull_hidden: bool = True,
     ):
         if occluded not in OCCLUDED:
             raise PhongError(f"--occluded {occluded!r}: expected one of {', '.join(OCCLUDED)}")
@@ -179,6 +185,7 @@ class Renderer:
             raise PhongError(f"--linear-below {linear_below}: expected an angle in degrees between 0 and 180")
         self.occluded = occluded
         self.linear_below = float(linear_below)
+        self.cull_hidden = bool(cull_hidden)
         if ctx is None:
             from app.render.context import gl_context
 
@@ -271,8 +278,13 @@ class Renderer:
         geometry: str = "flat",
         material=None,
     ) -> None:
-        """Draw into the bound framebuffer (depth test on, no culling: both sides are lit),
-        writing ``aovs`` to its attachments 0, 1, ... in that order.
+        """Draw into the bound framebuffer (depth test on; both sides are lit), writing
+        ``aovs`` to its attachments 0, 1, ... in that order. Where the mesh's triangles form
+        closed surfaces wound alike and the camera sees them from outside with nothing cut
+        by the near plane, the side no ray can reach first is culled (``hidden_side``:
+        the same pixels but for the odd silhouette pixel where a back face tied the front one
+        in depth and won, and on llvmpipe a 4x MSAA draw of a closed mesh about 1.8x faster);
+        ``Renderer(cull_hidden=False)`` draws both sides always.
 
         pipeline "phong" draws triangles, triangle pairs and quads through the geometry
         shaders (the reference the others are tested against); "corners" (the default,
@@ -339,13 +351,20 @@ class Renderer:
             draws.append(("quad corner", ("quad corners", mode), mode))
         else:
             draws = [(k, k, mode) for k in ("tri", "pair", "quad")]
-        for kind, buffer, draw_mode in draws:
-            if scene.buffer(buffer) is None:
-                continue
-            prog = self.program(kind, draw_mode, aovs, extra)
-            set_uniforms(prog, uniforms)
-            vao = scene.vertex_array(buffer, prog)
-            vao.render(moderngl.LINES_ADJACENCY if kind in ("pair", "quad") else moderngl.TRIANGLES)
+        side = scene.geometry.hidden_side() if self.cull_hidden and sees_from_outside(camera) else None
+        if side is not None:
+            ctx.enable(moderngl.CULL_FACE)
+            ctx.cull_face = side
+        try:
+            for kind, buffer, draw_mode in draws:
+                if scene.buffer(buffer) is None:
+                    continue
+                prog = self.program(kind, draw_mode, aovs, extra)
+                set_uniforms(prog, uniforms)
+                vao = scene.vertex_array(buffer, prog)
+                vao.render(moderngl.LINES_ADJACENCY if kind in ("pair", "quad") else moderngl.TRIANGLES)
+        finally:
+            ctx.disable(moderngl.CULL_FACE)
 
     def limits(self) -> dict:
         """What this context can draw into: the largest side, the sample counts it takes."""
@@ -451,9 +470,10 @@ class Renderer:
         straight alpha over the background, top row first.
 
         Drawn into an RGBA8 target (what an 8-bit file keeps; ``render`` keeps half floats),
-        resolved on the GPU, read back into one preallocated array and un-premultiplied and
-        composited in 8-bit rows a few at a time (``unpremultiply8``), so the read-back
-        allocates about two bytes per pixel per channel, not the float path's dozens.
+        only within the pixels the bounding sphere can cover (``screen_rect``), resolved on
+        the GPU, read back and un-premultiplied and composited in 8 bits (``straighten8``),
+        the rest of the frame the background, so the read-back allocates about two bytes
+        per pixel per channel, not the float path's dozens.
         Against ``render``'s beauty rounded to 8 bits: within a level where the mesh covers
         a pixel (that path rounds to half floats first: a few per cent of values, those
         near a half level, round the other way). On an edge pixel of coverage a: each
@@ -463,13 +483,23 @@ class Renderer:
         within a (1 / a + 1.5) <= 2.5 levels (tests/test_beauty8.py). PNG keeps 8 bits."""
         rig = rig or Rig()
         self.check_geometry(geometry, mode)
-        resolve = self.render_to(
-            scene, camera, mode, size, rig, samples, pipeline, aovs=("beauty",), formats=("f1",), geometry=geometry
-        )
         w, h = size
-        raw = np.empty((h, w, 4), dtype=np.uint8)
-        resolve.read_into(raw, components=4, attachment=0, dtype="f1")
-        return unpremultiply8(raw, rig.background)
+        # Only the pixels the bounding sphere can cover are cleared, drawn, resolved, read
+        # and un-premultiplied (a sphere framed in 16:9 leaves 44% of the frame out); the
+        # rest is the background. The curved geometry's patches may bulge past the sphere.
+        rect = screen_rect(scene.geometry.object_camera(camera), size) if geometry == "flat" else None
+        resolve = self.render_to(
+            scene, camera, mode, size, rig, samples, pipeline, aovs=("beauty",), formats=("f1",), geometry=geometry,
+            rect=rect,
+        )  # fmt: skip
+        x0, y0, x1, y1 = rect or (0, 0, w, h)
+        region = np.empty((y1 - y0, x1 - x0, 4), dtype=np.uint8)
+        resolve.read_into(region, viewport=(x0, y0, x1 - x0, y1 - y0), components=4, attachment=0, dtype="f1")
+        straighten8(region, rig.background)
+        out = np.empty((h, w, 4), dtype=np.uint8)
+        out.view(np.uint32).fill(background8(rig.background).view(np.uint32)[0])  # a memset, not a broadcast
+        out[h - y1 : h - y0, x0:x1] = region[::-1]  # top row first
+        return out
 
     def render_to(
         self,
@@ -486,14 +516,22 @@ class Renderer:
         formats=None,
         geometry="flat",
         material=None,
+        rect=None,
     ):
         """Render into the cached offscreen target ``tag`` and resolve it on the GPU; the
         single-sample framebuffer with one attachment per AOV in ``aovs`` (beauty
         premultiplied by coverage; normal; position), in that order.
-        ``overlay(camera)``, if given, draws more (the viewer's lines) before the resolve."""
+        ``overlay(camera)``, if given, draws more (the viewer's lines) before the resolve.
+        ``rect`` (x0, y0, x1, y1), window pixels with y up: clear, draw and resolve only
+        those (``screen_rect``); the target's other pixels keep what they held."""
         draw, resolve, pairs = self.target(tuple(size), samples, tag, aovs, formats)
         draw.use()
-        draw.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
+        if rect is not None:
+            x0, y0, x1, y1 = rect
+            draw.scissor = (x0, y0, x1 - x0, y1 - y0)
+            draw.clear(0.0, 0.0, 0.0, 0.0, depth=1.0, viewport=draw.scissor)
+        else:
+            draw.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
         if overlay is not None:
             # Overlay lines lie on the surface, so their depth equals its depth up to how
             # each rasterizes: push the surface back by its own depth slope plus a few units
@@ -504,10 +542,16 @@ class Renderer:
             self.draw(scene, camera, mode, rig, pipeline, aovs, geometry=geometry, material=material)
         finally:
             self.ctx.polygon_offset = (0.0, 0.0)
+            if rect is not None:
+                draw.scissor = None  # the blit too would keep to it
         if overlay is not None:
             overlay(camera)
+        blit = blit_framebuffer(self.ctx) if rect is not None else None
         for dst, src in pairs:
-            self.ctx.copy_framebuffer(dst, src)
+            if blit is not None:
+                blit(dst, src, rect)
+            else:
+                self.ctx.copy_framebuffer(dst, src)
         return resolve
 
     def _read(self, fbo, size, rig: Rig, geometry: ShadingGeometry, aovs: tuple[str, ...]) -> Frame:
@@ -538,19 +582,56 @@ class Renderer:
         return frame
 
 
-def unpremultiply8(raw: np.ndarray, background=(0.0, 0.0, 0.0, 0.0)) -> np.ndarray:
-    """(H, W, 4) uint8 straight-alpha image, top row first, from ``raw``: (H, W, 4) uint8
-    colour premultiplied by coverage as GL reads it back (bottom row first), composited over
-    ``background`` (straight RGBA in [0, 1]), each value rounded to nearest.
+def screen_rect(camera: Camera, size: tuple[int, int], radius: float = 1.001) -> tuple[int, int, int, int] | None:
+    """(x0, y0, x1, y1): the window pixels (y up, x1 and y1 past the end, clamped to the
+    frame, two pixels spare) that a sphere of ``radius`` about the origin can cover seen by
+    ``camera``: in a geometry's object space the bounding sphere, radius 1, with a margin
+    for float32. None where the sphere reaches the eye's plane (it could cover the whole
+    frame) or covers no pixel."""
+    w, h = size
+    c = camera.view @ np.array([0.0, 0.0, 0.0, 1.0])
+    p = camera.projection
+    depth = -c[2]  # in front of the eye
+    spans = []
+    for axis, pixels in ((0, w), (1, h)):
+        if camera.is_orthographic:
+            ndc = p[axis, axis] * np.array([c[axis] - radius, c[axis] + radius]) + p[axis, 3]
+        else:
+            if not depth > radius:
+                return None
+            # the planes through the eye tangent to the sphere, containing the other axis
+            centre, half = np.arctan2(c[axis], depth), np.arcsin(radius / np.hypot(c[axis], depth))
+            if not abs(centre) + half < np.pi / 2:
+                return None
+            ndc = p[axis, axis] * np.tan([centre - half, centre + half]) - p[axis, 2]
+        lo, hi = (ndc + 1) / 2 * pixels
+        spans.append((max(int(np.floor(lo)) - 2, 0), min(int(np.ceil(hi)) + 2, pixels)))
+    (x0, x1), (y0, y1) = spans
+    if x0 >= x1 or y0 >= y1:
+        return None
+    return x0, y0, x1, y1
 
-    Only the pixels that need it are touched: a covered pixel (alpha 255) is already
-    straight, an empty one (alpha 0) is transparent black or the background, and only the
-    edge pixels between (a few per cent of a frame) are divided, in float32."""
-    out = raw[::-1].copy()  # top row first; the one image-sized allocation
-    flat = out.reshape(-1, 4)
+
+def background8(background) -> np.ndarray:
+    """(4,) uint8: what an 8-bit image holds where no mesh is: the background rounded to
+    nearest where it has any alpha, transparent black otherwise (``unpremultiply8``)."""
+    bg = np.asarray(background, dtype=np.float32)
+    if bg[3] > 0:
+        return np.rint(np.clip(bg, 0, 1) * 255).astype(np.uint8)
+    return np.zeros(4, dtype=np.uint8)
+
+
+def straighten8(pixels: np.ndarray, background=(0.0, 0.0, 0.0, 0.0)) -> None:
+    """In place, on (..., 4) C-contiguous uint8 pixels with colour premultiplied by coverage:
+    straight colour composited over ``background`` (straight RGBA in [0, 1]), each value
+    rounded to nearest. Only the pixels that need it are touched: a covered pixel (alpha
+    255) is already straight, an empty one (alpha 0) is transparent black or the
+    background, and only the edge pixels between (a few per cent of a frame) are divided,
+    in float32."""
+    flat = pixels.reshape(-1, 4)
     alpha = flat[:, 3]
     bg = np.asarray(background, dtype=np.float32)
-    edge = np.flatnonzero((alpha != 0) & (alpha != 255))
+    edge = np.flatnonzero((alpha - np.uint8(1)) < np.uint8(254))  # 1..254: 0 and 255 wrap past it
     px = flat[edge].astype(np.float32) * (1 / 255)  # premultiplied colour, coverage
     cover = px[:, 3:]
     behind = bg[3] * (1 - cover)  # how much of the background shows
@@ -558,8 +639,27 @@ def unpremultiply8(raw: np.ndarray, background=(0.0, 0.0, 0.0, 0.0)) -> np.ndarr
     rgb = (px[:, :3] + bg[:3] * behind) / a
     flat[edge] = np.rint(np.clip(np.concatenate([rgb, a], axis=1), 0, 1) * 255).astype(np.uint8)
     if bg[3] > 0:
-        flat[alpha == 0] = np.rint(np.clip(bg, 0, 1) * 255).astype(np.uint8)
+        flat[alpha == 0] = background8(bg)
+
+
+def unpremultiply8(raw: np.ndarray, background=(0.0, 0.0, 0.0, 0.0)) -> np.ndarray:
+    """(H, W, 4) uint8 straight-alpha image, top row first, from ``raw``: (H, W, 4) uint8
+    colour premultiplied by coverage as GL reads it back (bottom row first), composited over
+    ``background`` (straight RGBA in [0, 1]), each value rounded to nearest (``straighten8``)."""
+    out = raw[::-1].copy()  # top row first; the one image-sized allocation
+    straighten8(out, background)
     return out
+
+
+def sees_from_outside(camera: Camera) -> bool:
+    """Whether ``camera`` (in a geometry's object space, where the bounding sphere is the
+    unit sphere about the origin) has the whole sphere beyond its near plane: the eye is
+    outside the mesh and no part of it is clipped open. A small margin covers float32."""
+    forward = np.asarray(camera.target, dtype=np.float64) - camera.eye
+    length = float(np.linalg.norm(forward))
+    if not length > 0:
+        return False
+    return float(np.dot(-np.asarray(camera.eye, dtype=np.float64), forward / length)) - 1.001 > camera.near
 
 
 def check_aovs(aovs) -> tuple[str, ...]:
