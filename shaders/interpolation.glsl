@@ -50,6 +50,30 @@ vec3 quad_normal(vec2 uv, vec3 n0, vec3 n1, vec3 n2, vec3 n3,
     return n;
 }
 
+// The same field as a polynomial in (u, v), its coefficients formed per quad on the host
+// (app/render/geometry.py, quad_field_coefficients): c0 = n0, c1 = n1 - n0 - b01,
+// c2 = n3 - n0 - b03, c3 = n0 - n1 + n2 - n3 - (b32 - b01) - (b12 - b03), and (curved)
+// c4 = b01, c5 = b03, c6 = b32 - b01, c7 = b12 - b03 (without the b terms, linear):
+// N = c0 + u (c1 + v c3 + u (c4 + v c6)) + v (c2 + v (c5 + u c7)), in Horner form.
+#if defined(MODE) && (MODE == MODE_QUADRATIC || MODE == MODE_PN)
+#define QUAD_TERMS 8
+vec3 quad_field(vec2 uv, vec3 c[QUAD_TERMS]) {
+    float u = uv.x, v = uv.y;
+    return c[0] + u * (c[1] + v * c[3] + u * (c[4] + v * c[6])) + v * (c[2] + v * (c[5] + u * c[7]));
+}
+// The linear field of the same corners from the curved coefficients (--occluded linear).
+vec3 quad_field_linear(vec2 uv, vec3 c[QUAD_TERMS]) {
+    float u = uv.x, v = uv.y;
+    return c[0] + u * (c[1] + c[4] + v * (c[3] + c[6] + c[7])) + v * (c[2] + c[5]);
+}
+#else
+#define QUAD_TERMS 4
+vec3 quad_field(vec2 uv, vec3 c[QUAD_TERMS]) {
+    float u = uv.x, v = uv.y;
+    return c[0] + u * (c[1] + v * c[3]) + v * c[2];
+}
+#endif
+
 float cross2(vec2 a, vec2 b) { return a.x * b.y - a.y * b.x; }
 
 // (u, v) of h = x - q0 for a given v, from the better-conditioned coordinate.
@@ -82,4 +106,31 @@ vec2 inverse_bilinear(vec2 x, vec2 q0, vec2 q1, vec2 q2, vec2 q3) {
     vec2 a = bilinear_u((-k1 - disc) / (2.0 * k2), h, e, f, g);
     vec2 b = bilinear_u((-k1 + disc) / (2.0 * k2), h, e, f, g);
     return outside_unit(b) < outside_unit(a) ? b : a;
+}
+
+// The same map on a quad convex with room to spare (app/render/geometry.py,
+// convex_quad_coefficients): k = (k0, k1, j0), affine in the point, interpolated by the
+// rasterizer; c = (k2, j2, 1 / k2, 1 / j2), constant per quad (j1 = 2 - k1; a reciprocal is
+// 1e30 where its k2 or j2 is 0). The derivative of each quadratic at a root is +-J / s (J
+// the map's Jacobian there), so the roots pair up by the sign of the square root: the
+// point's own (+, J > 0 all over such a quad) in the form without cancellation, and the
+// other from the sum of the roots. Of the two, as in inverse_bilinear, the one in (or
+// nearest to) the unit square, here by the distance from its centre (a and b are never
+// both inside): a pixel centre outside the quad (MSAA) can lie far out in (u, v) on a quad
+// seen edge-on, where the other root can be the nearer one.
+vec2 convex_inverse_bilinear(vec3 k, vec4 c) {
+    float d = sqrt(max(k.y * k.y - 4.0 * k.x * c.x, 0.0));
+    vec2 j1k1 = vec2(2.0 - k.y, k.y);
+    vec2 a = -2.0 * k.zx / (j1k1 + d);
+    vec2 b = -j1k1 * c.wz - a;
+    vec4 t = abs(vec4(a, b) - 0.5);
+    return max(t.z, t.w) < max(t.x, t.y) ? b : a;
+}
+
+// A trapezoid (convex, two opposite sides parallel in its plane: j2 = 0, or k2 = 0 with
+// swapped = 1): one parameter is affine in the point and the other the ratio of two affine
+// quantities, k = (-j0, j1, -k0) (or (-k0, k1, -j0)); the other root lies at infinity.
+vec2 trapezoid_inverse_bilinear(vec3 k, float swapped) {
+    vec2 uv = vec2(k.x / k.y, k.z);
+    return swapped > 0.5 ? uv.yx : uv;
 }

@@ -1,6 +1,7 @@
 #version 330 core
 // Per-fragment shading for one MODE (flat, gouraud, linear, quadratic); QUAD is defined
-// for the quad program. Writes the AOVs its target has (outputs.glsl).
+// for the quad programs, and QUAD_CONVEX too for the corners pipeline's convex quads (with
+// QUAD_TRAPEZOID for its trapezoids). Writes the AOVs its target has (outputs.glsl).
 // Normals and b vectors arrive in world space (see phong.vert and the geometry shaders).
 #include "modes.glsl"
 #include "interpolation.glsl"
@@ -8,6 +9,14 @@
 in vec3 f_world;
 #if MODE == MODE_FLAT
 flat in vec3 f_face;
+#elif defined(QUAD_CONVEX)
+in vec3 f_k;      // the inverse bilinear map's affine coefficients (phong_quad_convex.vert)
+  #ifdef QUAD_TRAPEZOID
+flat in float f_k2;
+  #else
+flat in vec4 f_k2;
+  #endif
+flat in vec3 f_c[QUAD_TERMS];  // the field's coefficients (interpolation.glsl, quad_field)
 #elif defined(QUAD)
 in vec2 f_plane;
 flat in vec4 f_q12;
@@ -21,9 +30,9 @@ flat in vec3 f_n[4];
 #elif MODE == MODE_GOURAUD
 in vec3 f_color;
 #endif
-#if CURVED && defined(QUAD)
+#if CURVED && defined(QUAD) && !defined(QUAD_CONVEX)
 flat in vec3 f_b[4];
-#elif CURVED
+#elif CURVED && !defined(QUAD)
 in vec2 f_lambda;
 in vec3 f_v1;    // l0 b01 + l2 b12 (phong_tri.geom)
 in vec3 f_v2;    // l0 b20
@@ -34,7 +43,11 @@ const float OCCLUSION_FADE = 0.1;  // app/interpolation.py OCCLUSION_FADE
 #include "texture.glsl"
 #include "environment.glsl"
 void main() {
-#if MODE != MODE_FLAT && defined(QUAD)
+#if MODE != MODE_FLAT && defined(QUAD_TRAPEZOID)
+    vec2 uv = clamp(trapezoid_inverse_bilinear(f_k, f_k2), 0.0, 1.0);
+#elif MODE != MODE_FLAT && defined(QUAD_CONVEX)
+    vec2 uv = clamp(convex_inverse_bilinear(f_k, f_k2), 0.0, 1.0);
+#elif MODE != MODE_FLAT && defined(QUAD)
     vec2 uv = clamp(inverse_bilinear(f_plane, vec2(0.0), f_q12.xy, f_q12.zw, f_q3), 0.0, 1.0);
 #endif
 #if MODE == MODE_FLAT
@@ -46,6 +59,11 @@ void main() {
 #elif MODE == MODE_GOURAUD
     vec3 color = f_color;
     vec3 n = normalize(f_normal);
+#elif defined(QUAD_CONVEX)
+    vec3 field = quad_field(uv, f_c);
+  #if CURVED && defined(OCCLUDED_LINEAR)
+    vec3 lin = quad_field_linear(uv, f_c);
+  #endif
 #elif defined(QUAD)
     vec3 field = quad_normal(uv, f_v[0], f_v[1], f_v[2], f_v[3], vec3(0.0), vec3(0.0), vec3(0.0), vec3(0.0), false);
   #if CURVED

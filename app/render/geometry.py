@@ -25,6 +25,8 @@ from app.meshio import fan_triangles
 from app.normals import oriented_faces
 
 PAIR_NEXT = np.array([1, 2, 0, 1])  # the corner each pair corner's edge vector points to
+#: The kinds of quad the corners pipeline draws apart (quad_kinds).
+GENERAL, CONVEX, TRAPEZOID = 0, 1, 2
 
 
 class ShadingGeometry:
@@ -138,16 +140,26 @@ class ShadingGeometry:
         key = ("corners", mode, float(linear_below))
         return self._cached(key, lambda: _corner_arrays(self._p, self._n, self._tri, mode, linear_below))
 
-    def quad_corner_arrays(self, mode: str) -> np.ndarray:
-        """(4 Q, 35) float32 per quad corner for the corners pipeline's quads
-        (shaders/phong_quad_corner.vert; drawn through QUAD_TRIANGLES): position, its place
-        in the quad's plane (2), the plane positions of corners 1, 2 (4) and 3 (2), the
-        four corner normals (12) and, in a curved mode, the b of edges 01, 32, 03, 12 (12;
-        zero otherwise): what phong_quad.geom forms per quad, in float64 here."""
+    def quad_corner_arrays(self, mode: str, kind: int = GENERAL) -> np.ndarray:
+        """The corners pipeline's quads of one ``kind`` (:func:`quad_kinds`), per corner,
+        float32, made in float64 here (drawn through QUAD_TRIANGLES):
+
+        GENERAL : (4 Q, 35) the quads that are not safely convex in their plane
+            (shaders/phong_quad_corner.vert): position, its place in the quad's plane (2),
+            the plane positions of corners 1, 2 (4) and 3 (2), the four corner normals (12)
+            and, in a curved mode, the b of edges 01, 32, 03, 12 (12; zero otherwise): what
+            phong_quad.geom forms per quad.
+        CONVEX : (4 Q, 10 + 3 T) convex quads (shaders/phong_quad_convex.vert): position,
+            the affine coefficients (k0, k1, j0) of the inverse bilinear map at this corner
+            (3), the quad's constants (k2, j2, 1 / k2, 1 / j2) (4)
+            (:func:`convex_quad_coefficients`), and the T = 8 coefficients of the field as
+            a polynomial in (u, v) (4 in mode linear; :func:`quad_field_coefficients`).
+        TRAPEZOID : (4 Q, 7 + 3 T) convex quads with two opposite sides parallel: position,
+            (-j0, j1, -k0) at this corner, or (-k0, k1, -j0) where k2 is the zero one, and
+            whether it is (1), and the field's coefficients as for CONVEX."""
         curved = mode if mode in ("quadratic", "pn") else None
-        return self._cached(
-            ("quad corners", curved), lambda: _quad_corner_arrays(self._p, self._n, self._quad_corners, curved)
-        )
+        key = ("quad corners", curved, int(kind))
+        return self._cached(key, lambda: _quad_corner_arrays(self._p, self._n, self._quad_corners, curved, int(kind)))
 
     @property
     def scale(self) -> float:
@@ -226,30 +238,140 @@ def _corner_arrays(p, n, tri, mode, linear_below):
 QUAD_TRIANGLES = np.array([0, 1, 3, 3, 1, 2])
 
 
-def _quad_corner_arrays(p, n, quads, mode) -> np.ndarray:
-    out = np.zeros((len(quads), 4, 35), dtype=np.float32)
+#: Corner Jacobians (cross products in the quad's plane) at least this fraction of the
+#: largest: a quad drawn through the convex path (:func:`convex_quads`).
+CONVEX_MARGIN = 0.25
+#: |k2| below this (over s) is a parallelogram to shaders/interpolation.glsl's
+#: inverse_bilinear, which then takes the one root of the linear equation; the convex path's
+#: reciprocal of such a k2 (or j2) is RECIPROCAL_OF_ZERO, which puts the other root far out.
+PARALLEL = 1e-6
+RECIPROCAL_OF_ZERO = 1e30
+#: A convex quad whose k2 or j2 (over s) is below this is drawn as a trapezoid: dropping
+#: the u^2 term of j2 u^2 + j1 u + j0 = 0 moves (u, v) by about |j2| / j1, within 4e-5 of
+#: the map's (tests/test_corners.py); float32 corners leave j2 at about 1e-6 on a surface
+#: of revolution's quads, whose opposite sides are parallel.
+TRAPEZOID_BELOW = 1e-5
+
+
+def quad_planes(pq: np.ndarray) -> np.ndarray:
+    """(M, 4, 2) the corners of quads pq (M, 4, 3) in each quad's plane, as phong_quad.geom
+    forms it: normal cross(p2 - p0, p3 - p1), x along p1 - p0, corner 0 at the origin."""
+    normal = _unit(np.cross(pq[:, 2] - pq[:, 0], pq[:, 3] - pq[:, 1]))
+    ex = pq[:, 1] - pq[:, 0]
+    ex = _unit(ex - np.einsum("md,md->m", ex, normal)[:, None] * normal)
+    ey = np.cross(normal, ex)
+    rel = pq - pq[:, :1]
+    return np.stack([np.einsum("mkd,md->mk", rel, ex), np.einsum("mkd,md->mk", rel, ey)], axis=-1)
+
+
+def _cross2(a, b):
+    return a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+
+
+def convex_quad_coefficients(plane: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The inverse bilinear map of quads whose plane corners are ``plane`` (M, 4, 2), split
+    into what is affine in the point and what is constant per quad.
+
+    With e = q1 - q0, f = q3 - q0, g = q0 - q1 + q2 - q3, h = x - q0 and s = e x f (2D
+    cross products), the point x = q0 + e u + f v + g u v has
+        k2 v^2 + k1 v + k0 = 0,   k2 = g x f / s,  k1 = 1 + h x g / s,  k0 = h x e / s,
+        j2 u^2 + j1 u + j0 = 0,   j2 = e x g / s,  j1 = 2 - k1,         j0 = f x h / s,
+    and both discriminants equal (J / s)^2, J = (e + g v) x (f + g u) the map's Jacobian at
+    the point's (u, v) (the derivative of each quadratic at its root is +-J / s). Where J > 0
+    all over the quad (a convex quad; :func:`convex_quads`) the point's root is the one
+    with +sqrt, in the form without cancellation:
+        v = -2 k0 / (k1 + d),   u = -2 j0 / (j1 + d),   d = sqrt(k1^2 - 4 k0 k2).
+    k0, k1, j0 are affine in x, so the rasterizer interpolates them from the corners.
+
+    Returns (k (M, 4, 3): k0, k1, j0 at each corner; k2j2 (M, 2); corner Jacobians over s
+    (M, 4), at (0, 0), (1, 0), (0, 1), (1, 1): 1, 1 + j2, 1 + k2, 1 + j2 + k2)."""
+    e, f = plane[:, 1] - plane[:, 0], plane[:, 3] - plane[:, 0]
+    g = plane[:, 0] - plane[:, 1] + plane[:, 2] - plane[:, 3]
+    h = plane - plane[:, :1]  # (M, 4, 2) the corners, from corner 0
+    s = _cross2(e, f)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        inv = np.where(s != 0, 1.0 / s, np.nan)  # a degenerate quad: NaN, not convex
+        k = np.stack([_cross2(h, e[:, None]), s[:, None] + _cross2(h, g[:, None]), _cross2(f[:, None], h)], axis=-1)
+        k *= inv[:, None, None]
+        k2, j2 = _cross2(g, f) * inv, _cross2(e, g) * inv
+    one = np.ones_like(k2)
+    jac = np.stack([one, one + j2, one + k2, one + j2 + k2], axis=1)
+    return k, np.stack([k2, j2], axis=1), jac
+
+
+def quad_kinds(plane: np.ndarray, margin: float = CONVEX_MARGIN) -> np.ndarray:
+    """(M,) the kind of each quad (plane corners (M, 4, 2)) for the corners pipeline.
+
+    CONVEX: convex with room to spare: every corner's Jacobian is positive and at least
+    ``margin`` times the largest. The Jacobian is affine in (u, v), so it then stays
+    positive over the quad and a margin beyond it, and the point's root of
+    :func:`convex_quad_coefficients` is the +sqrt one. TRAPEZOID: such a quad whose k2 or
+    j2 is below TRAPEZOID_BELOW (two opposite sides parallel: a surface of revolution's or
+    an extrusion's quads, a parallelogram), where the map needs one division and no root.
+    GENERAL: the others (phong_quad.geom's map as it is)."""
+    _, k2j2, jac = convex_quad_coefficients(plane)
+    with np.errstate(invalid="ignore"):
+        convex = np.isfinite(jac).all(axis=1) & (jac.min(axis=1) >= margin * jac.max(axis=1))
+    kind = np.where(convex, CONVEX, GENERAL)
+    kind[convex & (np.abs(k2j2) < TRAPEZOID_BELOW).any(axis=1)] = TRAPEZOID
+    return kind
+
+
+def quad_field_coefficients(n: np.ndarray, b: np.ndarray | None) -> np.ndarray:
+    """(M, 8, 3) (or (M, 4, 3) where b is None: linear) the coefficients c0..c7 of the quad
+    field as a polynomial in (u, v) (shaders/interpolation.glsl, quad_field), from corner
+    normals n (M, 4, 3) and the b of edges 01, 32, 03, 12 (M, 4, 3)."""
+    n0, n1, n2, n3 = n[:, 0], n[:, 1], n[:, 2], n[:, 3]
+    c = [n0, n1 - n0, n3 - n0, n0 - n1 + n2 - n3]
+    if b is not None:
+        b01, b32, b03, b12 = b[:, 0], b[:, 1], b[:, 2], b[:, 3]
+        d1, d2 = b32 - b01, b12 - b03
+        c = [n0, c[1] - b01, c[2] - b03, c[3] - d1 - d2, b01, b03, d1, d2]
+    return np.stack(c, axis=1)
+
+
+def _quad_corner_arrays(p, n, quads, mode, kind) -> np.ndarray:
+    terms = 3 * (8 if mode is not None else 4)
+    width = {GENERAL: 35, CONVEX: 10 + terms, TRAPEZOID: 7 + terms}[kind]
+    parts = []
     for lo in range(0, len(quads), CHUNK):
         c = quads[lo : lo + CHUNK]
         pq, nq = p[c].astype(np.float64), n[c].astype(np.float64)  # (M, 4, 3)
-        o = out[lo : lo + CHUNK]
+        plane = quad_planes(pq)  # (M, 4, 2)
+        keep = quad_kinds(plane) == kind
+        pq, nq, plane = pq[keep], nq[keep], plane[keep]
+        o = np.zeros((len(pq), 4, width), dtype=np.float32)
         o[..., :3] = pq
-        # the plane of phong_quad.geom: normal cross(p2 - p0, p3 - p1), x along p1 - p0
-        normal = _unit(np.cross(pq[:, 2] - pq[:, 0], pq[:, 3] - pq[:, 1]))
-        ex = pq[:, 1] - pq[:, 0]
-        ex = _unit(ex - np.einsum("md,md->m", ex, normal)[:, None] * normal)
-        ey = np.cross(normal, ex)
-        rel = pq - pq[:, :1]
-        plane = np.stack([np.einsum("mkd,md->mk", rel, ex), np.einsum("mkd,md->mk", rel, ey)], axis=-1)  # (M, 4, 2)
-        o[..., 3:5] = plane
-        o[..., 5:9] = plane[:, None, 1:3].reshape(-1, 1, 4)
-        o[..., 9:11] = plane[:, None, 3]
-        o[..., 11:23] = nq.reshape(-1, 1, 12)
+        b = None
         if mode is not None:
             edges = ((0, 1), (3, 2), (0, 3), (1, 2))
             i, j = np.array(edges).T
             b = edge_bulges_along(pq[:, i], pq[:, j], nq[:, i], nq[:, j], mode)  # (M, 4, 3)
-            o[..., 23:35] = b.reshape(-1, 1, 12)
-    return out.reshape(-1, 35)
+        if kind == GENERAL:
+            o[..., 3:5] = plane
+            o[..., 5:9] = plane[:, None, 1:3].reshape(-1, 1, 4)
+            o[..., 9:11] = plane[:, None, 3]
+            o[..., 11:23] = nq.reshape(-1, 1, 12)
+            if b is not None:
+                o[..., 23:35] = b.reshape(-1, 1, 12)
+        else:
+            k, k2j2, _ = convex_quad_coefficients(plane)
+            if kind == CONVEX:
+                o[..., 3:6] = k
+                o[..., 6:8] = k2j2[:, None]
+                with np.errstate(divide="ignore"):  # 1e30 for 1 / 0, the reference's parallelogram
+                    recip = np.where(np.abs(k2j2) >= PARALLEL, 1.0 / k2j2, RECIPROCAL_OF_ZERO)
+                o[..., 8:10] = recip[:, None]
+            else:  # j2 = 0: u = -j0 / j1, v = -k0; k2 = 0: v = -k0 / k1, u = -j0
+                swapped = np.abs(k2j2[:, 1]) > np.abs(k2j2[:, 0])  # k2 the smaller: v the ratio
+                k0, k1, j0 = k[..., 0], k[..., 1], k[..., 2]
+                ratio = np.where(swapped[:, None], -k0, -j0), np.where(swapped[:, None], k1, 2.0 - k1)
+                o[..., 3], o[..., 4] = ratio
+                o[..., 5] = np.where(swapped[:, None], -j0, -k0)
+                o[..., 6] = swapped[:, None]
+            o[..., width - terms :] = quad_field_coefficients(nq, b).reshape(len(pq), 1, terms)
+        parts.append(o.reshape(-1, width))
+    return np.concatenate(parts) if parts else np.zeros((0, width), dtype=np.float32)
 
 
 def edge_bulges_along(p0, p1, n0, n1, mode) -> np.ndarray:

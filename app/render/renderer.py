@@ -14,7 +14,7 @@ import numpy as np
 from app.errors import PhongError
 from app.render import AOVS, MODES
 from app.render.camera import Camera, gl_bytes
-from app.render.geometry import QUAD_TRIANGLES, ShadingGeometry
+from app.render.geometry import CONVEX, GENERAL, QUAD_TRIANGLES, TRAPEZOID, ShadingGeometry
 from app.render.lights import Rig
 from app.render.shaders import program, set_uniforms
 
@@ -25,6 +25,7 @@ TESSELLATION_VERSION = 400  # OpenGL 4.0: tessellation shaders
 #: The modes the corners pipeline draws without a geometry shader (the others' triangles go
 #: through the geometry shaders there too).
 CORNER_MODES = ("linear", "quadratic", "pn")
+CURVED_MODES = ("quadratic", "pn")  # the modes whose field has the edges' b
 #: Degrees: in the corners pipeline a triangle whose curved field provably stays this close to
 #: its linear field is drawn linear (the paper's footnote 9; ShadingGeometry.corner_arrays).
 LINEAR_BELOW = 0.1
@@ -64,8 +65,8 @@ class Scene:
         """The vbo of "tri", "pair", "quad", "plain" or ("curved", mode); None if empty."""
         if key not in self._buffers:
             g = self.geometry
-            if isinstance(key, tuple) and key[0] == "quad corners":  # ("quad corners", mode)
-                data = g.quad_corner_arrays(key[1])
+            if isinstance(key, tuple) and key[0] == "quad corners":  # ("quad corners", mode, kind)
+                data = g.quad_corner_arrays(key[1], key[2])
             elif isinstance(key, tuple):  # ("linear" or "curved", mode, linear_below)
                 linear, curved = g.corner_arrays(key[1], key[2])
                 data = linear if key[0] == "linear" else curved
@@ -81,11 +82,15 @@ class Scene:
         if key not in self._vaos:
             if isinstance(primitive, tuple) and primitive[0] == "quad corners":
                 buf = self.buffer(primitive)
-                names = ["in_position", "in_plane", "in_q12", "in_q3"] + [f"in_n{k}" for k in range(4)]
-                names += [f"in_b{k}" for k in range(4)]
-                sizes = [3, 2, 4, 2] + [3] * 8
+                if primitive[2]:  # convex quads and trapezoids (shaders/phong_quad_convex.vert)
+                    names, sizes = ["in_position", "in_k", "in_k2"], [3, 3, 4 if primitive[2] == CONVEX else 1]
+                    names += [f"in_c{k}" for k in range(8 if primitive[1] in CURVED_MODES else 4)]
+                else:
+                    names, sizes = ["in_position", "in_plane", "in_q12", "in_q3"], [3, 2, 4, 2]
+                    names += [f"in_n{k}" for k in range(4)] + [f"in_b{k}" for k in range(4)]
+                sizes += [3] * (len(names) - len(sizes))
                 layout = " ".join(f"{k}f" if n in prog else f"{k}x4" for n, k in zip(names, sizes, strict=True))
-                quads = len(self.geometry.quad_corner_arrays(primitive[1])) // 4
+                quads = len(self.geometry.quad_corner_arrays(*primitive[1:])) // 4
                 index = (np.arange(quads, dtype=np.int32)[:, None] * 4 + QUAD_TRIANGLES).astype(np.int32)
                 ibo = self.ctx.buffer(index.tobytes())
                 self._buffers[("index", primitive)] = ibo
@@ -153,6 +158,9 @@ class Scene:
 
 
 PRIMITIVE_ARRAYS = {"tri": "triangles", "pair": "pairs", "quad": "quads", "plain": "plain"}
+#: The vertex shader of each kind the corners pipeline draws (with phong.frag).
+CORNER_SHADERS = {"corner": "phong_corner.vert", "quad corner": "phong_quad_corner.vert",
+                  "convex quad": "phong_quad_convex.vert", "trapezoid": "phong_quad_convex.vert"}  # fmt: skip
 
 
 class Renderer:
@@ -189,13 +197,17 @@ class Renderer:
             outputs = {f"OUT_{name.upper()}": str(i) for i, name in enumerate(aovs)}
             if primitive == "plain":
                 prog = program(self.ctx, "plain.vert", "plain.frag", defines=outputs)
-            elif primitive in ("corner", "quad corner"):
+            elif primitive in CORNER_SHADERS:
                 defines = {"MODE": str(MODES.index(mode)), **outputs}
-                if primitive == "quad corner":
+                if primitive != "corner":
                     defines["QUAD"] = "1"
+                if primitive in ("convex quad", "trapezoid"):
+                    defines["QUAD_CONVEX"] = "1"
+                if primitive == "trapezoid":
+                    defines["QUAD_TRAPEZOID"] = "1"
                 if self.occluded == "linear":
                     defines["OCCLUDED_LINEAR"] = "1"
-                vert = "phong_corner.vert" if primitive == "corner" else "phong_quad_corner.vert"
+                vert = CORNER_SHADERS[primitive]
                 prog = program(self.ctx, vert, "phong.frag", defines=defines)
             else:
                 defines = {"MODE": str(MODES.index(mode)), **outputs, **extra}
@@ -271,9 +283,12 @@ class Renderer:
         corners carry its field as linear pieces (shaders/phong_corner.vert), those whose
         curved field stays within ``linear_below`` degrees of the linear one drawn linear,
         and each quad's corners carry what phong_quad.geom forms per quad
-        (shaders/phong_quad_corner.vert); flat and gouraud go as "phong"; "plain" draws every face fanned into
-        triangles with the cheapest per-fragment linear Phong (no geometry shader), the
-        baseline of the render benchmark.
+        (shaders/phong_quad_corner.vert), or, for a quad convex with room to spare, the
+        inverse bilinear map's affine coefficients and the field's as a polynomial in
+        (u, v) (shaders/phong_quad_convex.vert; a trapezoid's map takes one division, any
+        other convex quad's one square root); flat and gouraud go as "phong"; "plain"
+        draws every face fanned into triangles with the cheapest per-fragment linear Phong
+        (no geometry shader), the baseline of the render benchmark.
         ``geometry`` "curved" tessellates every face into the patch of its edge cubics
         instead (shaders/curved.*, issue 14), whatever the pipeline.
         ``material`` (app/render/materials.py Material): a texture and an environment map,
@@ -327,7 +342,11 @@ class Renderer:
             # linear one drawn linear, the others curved, both without a geometry shader
             below = self.linear_below if mode != "linear" else 0.0
             draws = [("corner", ("linear", mode, below), "linear"), ("corner", ("curved", mode, below), mode)]
-            draws.append(("quad corner", ("quad corners", mode), mode))
+            # quads: those convex with room to spare through cheaper forms of the inverse
+            # bilinear map (trapezoids: one division; others: a square root), the rest as
+            # phong_quad.geom does (app/render/geometry.py, quad_kinds)
+            for kind, k in (("trapezoid", TRAPEZOID), ("convex quad", CONVEX), ("quad corner", GENERAL)):
+                draws.append((kind, ("quad corners", mode, k), mode))
         else:
             draws = [(k, k, mode) for k in ("tri", "pair", "quad")]
         for kind, buffer, draw_mode in draws:
