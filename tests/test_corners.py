@@ -10,10 +10,24 @@ from render_helpers import angle_deg, render, unit
 from test_render import bumpy_quad_sheet, bumpy_sphere_with_a_crease
 
 from app.errors import PhongError
-from app.interpolation import triangle_lattice, triangle_normal
+from app.interpolation import inverse_bilinear, quad_normal, square_lattice, triangle_lattice, triangle_normal
 from app.meshio import load_mesh
 from app.normals import compute_normals
-from app.render.geometry import curvature_bound, edge_bulges, shading_geometry
+from app.render import geometry as geometry_module
+from app.render.geometry import (
+    CONVEX,
+    GENERAL,
+    TRAPEZOID,
+    TRAPEZOID_BELOW,
+    convex_quad_coefficients,
+    curvature_bound,
+    edge_bulges,
+    edge_bulges_along,
+    quad_field_coefficients,
+    quad_kinds,
+    quad_planes,
+    shading_geometry,
+)
 from app.render.renderer import Renderer
 
 
@@ -61,6 +75,11 @@ def test_the_corners_pipeline_draws_what_the_geometry_shaders_draw(exact, mode, 
     if surface == "pair_and_single":
         assert len(g.pairs) == 4 and len(g.triangles) == 3  # the reference draws one pair, one single
     view = (20, 50) if surface == "quads" else (25, 15)
+    kinds = [len(g.quad_corner_arrays(mode, k)) // 4 for k in (GENERAL, CONVEX, TRAPEZOID)]
+    if surface == "suzanne":  # every path the corners pipeline has for quads is drawn here
+        assert min(kinds) > 0 and sum(kinds) == g.n_quads
+    if surface == "quads":
+        assert kinds == [0, 0, g.n_quads]  # the sheet's quads are trapezoids in their planes
     for samples in (1, 4):
         ref = render(exact, mesh, n, mode, view=view, face_sign=signs, samples=samples, pipeline="phong")
         new = render(exact, mesh, n, mode, view=view, face_sign=signs, samples=samples, pipeline="corners")
@@ -138,3 +157,166 @@ def test_triangles_below_the_threshold_are_drawn_linear_and_stay_within_it(rende
 def test_bad_threshold_is_an_error(bad):
     with pytest.raises(PhongError, match="--linear-below"):
         Renderer(ctx=object(), linear_below=bad)
+
+
+def test_convex_quads_drawn_with_the_square_root_path_match_the_geometry_shaders(exact, monkeypatch):
+    """The trapezoids of the sheet and of Suzanne sent through the convex path (the square
+    root and the choice of root; their k2 or j2 is about 0, whose reciprocal stands in at
+    1e30) draw what the reference draws, to the tolerance of the test above."""
+    kinds = geometry_module.quad_kinds
+    monkeypatch.setattr(geometry_module, "quad_kinds", lambda plane: np.minimum(kinds(plane), CONVEX))
+    for surface in ("quads", "suzanne"):
+        mesh, n, signs = SURFACES[surface]()
+        g = shading_geometry(mesh, n, signs)
+        assert len(g.quad_corner_arrays("quadratic", TRAPEZOID)) == 0
+        view = (20, 50) if surface == "quads" else (25, 15)
+        for samples in (1, 4):
+            ref = render(exact, mesh, n, "quadratic", view=view, face_sign=signs, samples=samples, pipeline="phong")
+            new = render(exact, mesh, n, "quadratic", view=view, face_sign=signs, samples=samples, pipeline="corners")
+            m = ref.coverage == 1
+            angle = angle_deg(new.normal[m], ref.normal[m])
+            assert (angle < 0.01).mean() > 0.998 and angle.max() < 0.25
+            assert np.abs(new.beauty[m] - ref.beauty[m]).max() < 2 / 255
+
+
+def _affine_at(values, plane, x):
+    """values (4, c) given at a planar quad's corners plane (4, 2), affine in the plane:
+    their value at points x (S, 2), as the rasterizer interpolates them on triangle 0 1 3."""
+    a = np.column_stack([plane[[0, 1, 3]], np.ones(3)])
+    coef = np.linalg.solve(a, values[[0, 1, 3]])
+    return np.column_stack([x, np.ones(len(x))]) @ coef
+
+
+def _glsl_convex_roots(k, c):
+    """shaders/interpolation.glsl convex_inverse_bilinear, in numpy: the point's own root,
+    the other, and which the shader takes."""
+    d = np.sqrt(np.maximum(k[:, 1] ** 2 - 4 * k[:, 0] * c[0], 0.0))
+    j1k1 = np.column_stack([2 - k[:, 1], k[:, 1]])
+    a = -2 * k[:, [2, 0]] / (j1k1 + d[:, None])
+    b = -j1k1 * c[[3, 2]] - a
+    nearer = np.abs(b - 0.5).max(axis=1) < np.abs(a - 0.5).max(axis=1)
+    return a, b, np.where(nearer[:, None], b, a)
+
+
+def _glsl_trapezoid_uv(k, swapped):
+    """shaders/interpolation.glsl trapezoid_inverse_bilinear, in numpy."""
+    uv = np.column_stack([k[:, 0] / k[:, 1], k[:, 2]])
+    return uv[:, ::-1] if swapped > 0.5 else uv
+
+
+def _quad_sheet_geometry(quads):
+    """A ShadingGeometry of separate planar quads (M, 4, 3), normal +z at every corner."""
+    from app.mesh import PolygonMesh
+
+    mesh = PolygonMesh.from_faces(quads.reshape(-1, 3), np.arange(4 * len(quads)).reshape(-1, 4))
+    n = np.tile([0.0, 0.0, 1.0], (mesh.n_corners, 1))
+    return shading_geometry(mesh, n, pairs=False)
+
+
+def test_the_convex_quads_arrays_invert_the_bilinear_map_as_the_reference_does():
+    """The convex path's corner coefficients, interpolated as the rasterizer does and put
+    through the shader's formula, give the (u, v) shaders/interpolation.glsl's
+    inverse_bilinear gives (app/interpolation.py, its CPU reference), clamped as phong.frag
+    clamps it: inside the quad, from the float32 arrays the GPU draws
+    (ShadingGeometry.quad_corner_arrays), and, in float64 (convex_quad_coefficients), far
+    outside it (MSAA pixel centres on a quad seen edge-on), where the other root can be the
+    nearer. Beyond the map's fold (no real root) the two differ: each takes a point of its
+    own on the quad."""
+    rng = np.random.default_rng(11)
+    quads = np.zeros((400, 4, 3))
+    quads[..., :2] = np.array([[0, 0], [1, 0], [1, 1], [0, 1]]) + 0.3 * rng.normal(size=(400, 4, 2))
+    g = _quad_sheet_geometry(quads)
+    arrays = g.quad_corner_arrays("linear", CONVEX).reshape(-1, 4, 22).astype(np.float64)
+    assert len(arrays) > 100
+    other = 0
+    for corners in arrays:
+        p = corners[:, :3]
+        plane = quad_planes(p[None])[0]
+        inside = _bilinear(p[:, :2], rng.uniform(0, 1, (50, 2)))
+        k = _affine_at(corners[:, 3:6], plane, _to_plane(inside, p))
+        want = inverse_bilinear(np.column_stack([inside, np.zeros(len(inside))]), p)
+        np.testing.assert_allclose(np.clip(_glsl_convex_roots(k, corners[0, 6:10])[2], 0, 1), want, atol=2e-5)
+        # far out, in float64
+        k64, k2j2, _ = convex_quad_coefficients(plane[None])
+        c = np.concatenate([k2j2[0], 1 / k2j2[0]])
+        x = p[0, :2] + rng.uniform(-4, 4, (200, 2))
+        k = _affine_at(k64[0], plane, _to_plane(x, p))
+        real = k[:, 1] ** 2 - 4 * k[:, 0] * c[0] >= 0
+        a, _, got = _glsl_convex_roots(k[real], c)
+        want = np.clip(inverse_bilinear(np.column_stack([x, np.zeros(len(x))])[real], p), 0, 1)
+        np.testing.assert_allclose(np.clip(got, 0, 1), want, atol=1e-9)
+        other += int((np.abs(np.clip(a, 0, 1) - want) > 0.1).any())
+    assert other > 10  # the choice of root decided some of these points
+
+
+def _bilinear(q, uv):
+    u, v = uv[:, :1], uv[:, 1:]
+    return (1 - u) * (1 - v) * q[0] + u * (1 - v) * q[1] + u * v * q[2] + (1 - u) * v * q[3]
+
+
+def _to_plane(x, p):
+    """Points x (S, 2) of the plane z = 0 in the quad's plane coordinates (quad_planes)."""
+    plane = quad_planes(p[None])[0]
+    # the plane frame is a rotation (and maybe a reflection) of x-y about corner 0
+    a = np.linalg.lstsq(np.column_stack([p[:, :2] - p[0, :2]]), plane, rcond=None)[0]
+    return (x - p[0, :2]) @ a
+
+
+@pytest.mark.parametrize("parallel", ["01-32", "03-12"])
+def test_trapezoids_take_one_division_and_stay_within_4e5_of_the_map(parallel):
+    """Quads with two opposite sides parallel up to float32's rounding (their k2 or j2 up
+    to TRAPEZOID_BELOW) are trapezoids, and the trapezoid's formula on their corner
+    coefficients is within 4e-5 of the exact inverse over the quad; one whose sides are
+    further from parallel is not a trapezoid."""
+    rng = np.random.default_rng(5)
+    m = 300
+    h, a, b, off = rng.uniform(0.2, 2, m), rng.uniform(0.3, 2, m), rng.uniform(0.3, 2, m), rng.uniform(-0.5, 0.5, m)
+    q = np.zeros((m, 4, 3))
+    q[:, 1, 0] = a
+    q[:, 2, :2] = np.column_stack([off + b, h])
+    q[:, 3, :2] = np.column_stack([off, h])
+    if parallel == "03-12":
+        q = q[:, [3, 0, 1, 2]]  # the parallel sides become 30 and 12 (corner order kept CCW)
+    q[:, 2, :2] += rng.uniform(-1, 1, (m, 2)) * np.geomspace(1e-8, 1e-4, m)[:, None]
+    plane = quad_planes(q)
+    kind = quad_kinds(plane)
+    small = np.abs(convex_quad_coefficients(plane)[1]).min(axis=1)
+    assert (kind != GENERAL).mean() > 0.9  # the others are not convex with room to spare
+    assert ((kind == TRAPEZOID) == ((small < TRAPEZOID_BELOW) & (kind != GENERAL))).all()
+    assert 50 < (kind == TRAPEZOID).sum() < m - 50
+    g = _quad_sheet_geometry(q[kind == TRAPEZOID])
+    arrays = g.quad_corner_arrays("linear", TRAPEZOID).reshape(-1, 4, 19).astype(np.float64)
+    assert len(arrays) == (kind == TRAPEZOID).sum()
+    assert {int(c[0, 6]) for c in arrays} == ({0} if parallel == "01-32" else {1})
+    uv = square_lattice(12)
+    for corners in arrays:
+        p = corners[:, :3]
+        x = _bilinear(p[:, :2], uv)
+        k = _affine_at(corners[:, 3:6], quad_planes(p[None])[0], _to_plane(x, p))
+        np.testing.assert_allclose(_glsl_trapezoid_uv(k, corners[0, 6]), uv, atol=4e-5)
+
+
+@pytest.mark.parametrize("mode", ["linear", "quadratic", "pn"])
+def test_the_field_coefficients_give_the_quad_field(mode):
+    """shaders/interpolation.glsl quad_field (Horner form, on quad_field_coefficients)
+    is app/interpolation.py's quad_normal: the bilinear normals minus the Coons blend of
+    the edge quadratics' bulges; and quad_field_linear of the curved coefficients is the
+    linear field."""
+    rng = np.random.default_rng(2)
+    p = np.array([[0, 0, 0], [1, 0, 0.2], [1.1, 1, 0.1], [0, 0.9, -0.1]]) + 0.1 * rng.normal(size=(50, 4, 3))
+    n = unit(np.array([0.0, 0.0, 1.0]) + 0.5 * rng.normal(size=(50, 4, 3)))
+    i, j = np.array([(0, 1), (3, 2), (0, 3), (1, 2)]).T
+    b = None if mode == "linear" else edge_bulges_along(p[:, i], p[:, j], n[:, i], n[:, j], mode)
+    c = quad_field_coefficients(n, b)
+    uv = square_lattice(8)
+    u, v = uv[:, :1, None], uv[:, 1:, None]
+    c = c[None]  # (1, M, T, 3)
+    if mode == "linear":
+        field = c[:, :, 0] + u * (c[:, :, 1] + v * c[:, :, 3]) + v * c[:, :, 2]
+    else:
+        field = c[:, :, 0] + u * (c[:, :, 1] + v * c[:, :, 3] + u * (c[:, :, 4] + v * c[:, :, 6]))
+        field = field + v * (c[:, :, 2] + v * (c[:, :, 5] + u * c[:, :, 7]))
+        lin = c[:, :, 0] + u * (c[:, :, 1] + c[:, :, 4] + v * (c[:, :, 3] + c[:, :, 6] + c[:, :, 7]))
+        lin = lin + v * (c[:, :, 2] + c[:, :, 5])
+        np.testing.assert_allclose(unit(lin).transpose(1, 0, 2), quad_normal(uv, n, p, "linear"), atol=1e-12)
+    np.testing.assert_allclose(unit(field).transpose(1, 0, 2), quad_normal(uv, n, p, mode), atol=1e-12)
