@@ -320,3 +320,33 @@ def test_the_field_coefficients_give_the_quad_field(mode):
         lin = lin + v * (c[:, :, 2] + c[:, :, 5])
         np.testing.assert_allclose(unit(lin).transpose(1, 0, 2), quad_normal(uv, n, p, "linear"), atol=1e-12)
     np.testing.assert_allclose(unit(field).transpose(1, 0, 2), quad_normal(uv, n, p, mode), atol=1e-12)
+
+
+def test_the_corners_pipeline_draws_each_quads_halves_in_the_plain_pipelines_order(renderer):
+    """Plate A's dense model at the render benchmark's view: the corners pipeline draws the
+    first triangle of every quad, then the second, as the plain pipeline draws its fan, and
+    shades (passes the depth test with) about as many fragments as plain does; quad by quad,
+    as the geometry shaders draw them, it is over 10% more."""
+    from app.render.bench import make_scene
+    from app.render.camera import orbit
+    from app.render.lights import Rig
+
+    mesh, n, _ = make_scene("plate-a-dense")
+    scene = renderer.scene(shading_geometry(mesh, n))
+    g, size, ctx = scene.geometry, (480, 270), renderer.ctx
+    camera = orbit(g.centre, g.radius, 30, 20, size[0] / size[1])
+    fbo = ctx.framebuffer(color_attachments=[ctx.renderbuffer(size, 4)], depth_attachment=ctx.depth_renderbuffer(size))
+    passed = {}
+    try:
+        for pipeline in ("plain", "corners", "phong"):
+            fbo.use()
+            fbo.clear(0, 0, 0, 0, depth=1.0)
+            query = ctx.query(samples=True)
+            with query:
+                renderer.draw(scene, camera, "quadratic", Rig(), pipeline, ("beauty",))
+            passed[pipeline] = query.samples
+    finally:
+        fbo.release()
+        scene.release()
+    assert passed["corners"] <= 1.01 * passed["plain"]
+    assert passed["phong"] > 1.1 * passed["plain"]
