@@ -239,7 +239,7 @@ QUAD_TRIANGLES = np.array([0, 1, 3, 3, 1, 2])
 
 
 #: Corner Jacobians (cross products in the quad's plane) at least this fraction of the
-#: largest: a quad drawn through the convex path (:func:`convex_quads`).
+#: largest: a quad drawn through the convex path (:func:`quad_kinds`).
 CONVEX_MARGIN = 0.25
 #: |k2| below this (over s) is a parallelogram to shaders/interpolation.glsl's
 #: inverse_bilinear, which then takes the one root of the linear equation; the convex path's
@@ -278,7 +278,7 @@ def convex_quad_coefficients(plane: np.ndarray) -> tuple[np.ndarray, np.ndarray,
         j2 u^2 + j1 u + j0 = 0,   j2 = e x g / s,  j1 = 2 - k1,         j0 = f x h / s,
     and both discriminants equal (J / s)^2, J = (e + g v) x (f + g u) the map's Jacobian at
     the point's (u, v) (the derivative of each quadratic at its root is +-J / s). Where J > 0
-    all over the quad (a convex quad; :func:`convex_quads`) the point's root is the one
+    all over the quad (a convex quad; :func:`quad_kinds`) the point's root is the one
     with +sqrt, in the form without cancellation:
         v = -2 k0 / (k1 + d),   u = -2 j0 / (j1 + d),   d = sqrt(k1^2 - 4 k0 k2).
     k0, k1, j0 are affine in x, so the rasterizer interpolates them from the corners.
