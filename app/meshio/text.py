@@ -118,40 +118,35 @@ def line_table(buf: np.ndarray) -> tuple[np.ndarray, np.ndarray, bool]:
 
 @njit(cache=True, nogil=True)
 def _gather_kernel(buf, starts, ends):
+    """The line bodies, each followed by LF, and the tokens (space, tab or CR separated)
+    of each line, in one pass: one kernel, not two (each compiles on first use)."""
     total = 0
     for i in range(starts.shape[0]):
         total += ends[i] - starts[i] + 1
     out = np.empty(total, np.uint8)
+    counts = np.empty(starts.shape[0], np.int64)
     pos = 0
-    for i in range(starts.shape[0]):
-        for j in range(starts[i], ends[i]):
-            out[pos] = buf[j]
-            pos += 1
-        out[pos] = NL
-        pos += 1
-    return out
-
-
-def gather(buf: np.ndarray, starts: np.ndarray, ends: np.ndarray) -> np.ndarray:
-    """The bytes buf[starts[i]:ends[i]] of every line, each followed by LF, as one uint8
-    array (a compiled copy: no Python loop per line)."""
-    return _gather_kernel(buf, np.ascontiguousarray(starts, np.int64), np.ascontiguousarray(ends, np.int64))
-
-
-@njit(cache=True, nogil=True)
-def _count_kernel(buf, starts, ends):
-    counts = np.zeros(starts.shape[0], np.int64)
     for i in range(starts.shape[0]):
         inside = False
         n = 0
         for j in range(starts[i], ends[i]):
             c = buf[j]
+            out[pos] = c
+            pos += 1
             blank = c == SPACE or c == TAB or c == CR
             if not blank and not inside:
                 n += 1
             inside = not blank
         counts[i] = n
-    return counts
+        out[pos] = NL
+        pos += 1
+    return out, counts
+
+
+def gather(buf: np.ndarray, starts: np.ndarray, ends: np.ndarray) -> np.ndarray:
+    """The bytes buf[starts[i]:ends[i]] of every line, each followed by LF, as one uint8
+    array (a compiled copy: no Python loop per line)."""
+    return _gather_kernel(buf, np.ascontiguousarray(starts, np.int64), np.ascontiguousarray(ends, np.int64))[0]
 
 
 def numbers_per_line(
@@ -161,8 +156,8 @@ def numbers_per_line(
     None unless every token (space, tab or CR separated) is exactly one number."""
     starts = np.ascontiguousarray(starts, np.int64)
     ends = np.ascontiguousarray(ends, np.int64)
-    counts = _count_kernel(buf, starts, ends)
-    values = parse_numbers(_gather_kernel(buf, starts, ends), dtype)
+    text, counts = _gather_kernel(buf, starts, ends)
+    values = parse_numbers(text, dtype)
     if values is None or len(values) != int(counts.sum()):
         return None
     return values, counts

@@ -39,19 +39,20 @@ def _faces_kernel(vi, ti, ni, offsets, with_t):
     f = offsets.shape[0] - 1
     buf = np.empty(c * 66 + f * 3, np.uint8)  # three 20-digit numbers, two '/' and a separator
     pos = 0
+    one = np.int64(1)  # a literal 1 here compiled _put_int once more, for Literal[int](1)
     for face in range(f):
         buf[pos] = 102  # 'f'
         pos += 1
         for k in range(offsets[face], offsets[face + 1]):
             buf[pos] = 32
-            pos = _put_int(buf, pos + 1, vi[k], 1)
+            pos = _put_int(buf, pos + 1, vi[k], one)
             buf[pos] = 47
             if with_t:
-                pos = _put_int(buf, pos + 1, ti[k], 1)
+                pos = _put_int(buf, pos + 1, ti[k], one)
             else:
                 pos += 1
             buf[pos] = 47
-            pos = _put_int(buf, pos + 1, ni[k], 1)
+            pos = _put_int(buf, pos + 1, ni[k], one)
         buf[pos] = 10
         pos += 1
     return buf[:pos]
@@ -73,6 +74,7 @@ def _fixed_kernel(values, decimals, prefix):
     scale = 10.0**decimals
     buf = np.empty(n * (prefix.shape[0] + m * (decimals + 24)), np.uint8)
     pos = 0
+    one = np.int64(1)
     for i in range(n):
         for k in range(prefix.shape[0]):
             buf[pos + k] = prefix[k]
@@ -83,7 +85,7 @@ def _fixed_kernel(values, decimals, prefix):
             if x < 0 and scaled > 0:
                 buf[pos] = 45  # '-'
                 pos += 1
-            pos = _put_int(buf, pos, scaled // np.int64(scale), 1)
+            pos = _put_int(buf, pos, scaled // np.int64(scale), one)
             buf[pos] = 46  # '.'
             pos = _put_int(buf, pos + 1, scaled % np.int64(scale), decimals)
             buf[pos] = 32 if j < m - 1 else 10

@@ -105,8 +105,7 @@ def compute_normals(
         "fans": t5 - t4,
     }
 
-    face_normal = _oriented(fn.unit, classes.face_sign)
-    n_boundary, n_nonmanifold = _count_uses(edges.uses)
+    face_normal, n_boundary, n_nonmanifold = _finish(fn.unit, classes.face_sign, edges.uses)
     stats = {
         "faces": mesh.n_faces,
         "vertices": mesh.n_vertices,
@@ -144,26 +143,22 @@ def compute_normals(
 
 
 @njit(cache=True, nogil=True)
-def _oriented(unit, face_sign):
-    """(F, 3) ``unit * face_sign[:, None]``, in a kernel: numpy's (F, 3) product was a fresh
-    array that numpy asks the kernel to back with huge pages, and on first touch those
-    took several times as long here as numba's ordinary ones."""
-    out = np.empty_like(unit)
+def _finish(unit, face_sign, uses):
+    """(F, 3) ``unit * face_sign[:, None]``, and the boundary edges (one use) and
+    non-manifold ones (three or more), in one kernel (one compile, not two). In a kernel:
+    numpy's (F, 3) product was a fresh array that numpy asks the kernel to back with huge
+    pages, and on first touch those took several times as long here as numba's ordinary
+    ones; the counts without (E,) temporaries."""
+    out = np.empty((unit.shape[0], 3))  # (np.empty_like: one more compile)
     for f in range(unit.shape[0]):
         g = face_sign[f]
         out[f, 0], out[f, 1], out[f, 2] = unit[f, 0] * g, unit[f, 1] * g, unit[f, 2] * g
-    return out
-
-
-@njit(cache=True, nogil=True)
-def _count_uses(uses):
-    """Boundary edges (one use) and non-manifold ones (three or more), without (E,) temporaries."""
     boundary = 0
     nonmanifold = 0
     for e in range(uses.shape[0]):
         boundary += uses[e] == 1
         nonmanifold += uses[e] >= 3
-    return boundary, nonmanifold
+    return out, boundary, nonmanifold
 
 
 def oriented_faces(mesh: PolygonMesh, face_sign: np.ndarray) -> np.ndarray:

@@ -131,9 +131,10 @@ def _classes_kernel(
                         same += 1
                 if same != 2:
                     open_[k] = True
-    closed = ~open_
-    class_sign = np.empty(n_classes)
+    closed = np.empty(n_classes, np.bool_)  # ~open_, written out (an array expression
+    class_sign = np.empty(n_classes)  # is a compile of its own)
     for k in range(n_classes):
+        closed[k] = not open_[k]
         if closed[k] and orientable[k] and abs(volume[k]) > vol_eps:
             class_sign[k] = 1.0 if volume[k] > 0 else -1.0
         else:

@@ -129,7 +129,9 @@ def _edge_kernel(a, b, nxt, n_vertices):
             for i in range(e - s):
                 order[s + i] = seg[idx[i]]
                 key[s + i] = segk[idx[i]]
-    corner_edge = np.full(n, -1, np.int64)
+    corner_edge = np.empty(n, np.int64)  # -1 where no edge (np.full: one more compile)
+    for c in range(n):
+        corner_edge[c] = -1
     starts = np.empty(m + 1, np.int64)
     verts = np.empty((m, 2), np.int64)
     n_edges = 0
@@ -157,7 +159,9 @@ def stable_argsort(keys):
     out rather than numba's ``np.argsort`` (two sort kinds, each a compiled specialisation):
     the engine's cold first call went from 7.8 to 7.0 s of CPU with it."""
     n = keys.shape[0]
-    idx = np.arange(n)
+    idx = np.empty(n, np.int64)
+    for i in range(n):
+        idx[i] = i
     tmp = np.empty(n, np.int64)
     width = 1
     while width < n:
@@ -266,8 +270,9 @@ def _good_kernel(face_offsets, corner_edge, uses, use_start, use_corners, corner
     order, as (edge, c1, c2) with c1 < c2. A face's partners (the faces across its 2-use
     edges) are compared pairwise: O(C) for faces up to 64 corners, a sort beyond."""
     n_c = corner_edge.shape[0]
-    partner = np.full(n_c, -1, np.int64)
+    partner = np.empty(n_c, np.int64)
     for c in range(n_c):
+        partner[c] = -1
         e = corner_edge[c]
         if e >= 0 and uses[e] == 2:
             s = use_start[e]

@@ -131,7 +131,8 @@ def _face_kernel(vertices, offsets, corners, ratio, k_frame):
         big = 0.0
         for i in range(1, k):
             j = corners[s + i]
-            big = max(big, abs(vertices[j, 0] - o0), abs(vertices[j, 1] - o1), abs(vertices[j, 2] - o2))
+            # max of two at a time, folded left like max(a, b, c, d) (each arity compiles)
+            big = max(max(max(big, abs(vertices[j, 0] - o0)), abs(vertices[j, 1] - o1)), abs(vertices[j, 2] - o2))
         if not np.isfinite(big):
             unit_scale = frame
             in_frame = True
@@ -139,7 +140,7 @@ def _face_kernel(vertices, offsets, corners, ratio, k_frame):
             for i in range(1, k):
                 j = corners[s + i]
                 a0, a1, a2 = vertices[j, 0], vertices[j, 1], vertices[j, 2]
-                big = max(big, abs(a0 * frame - o0 * frame), abs(a1 * frame - o1 * frame))
+                big = max(max(big, abs(a0 * frame - o0 * frame)), abs(a1 * frame - o1 * frame))
                 big = max(big, abs(a2 * frame - o2 * frame))
         if big == 0.0:  # every corner at one point (or one corner)
             degenerate[f] = True

@@ -95,15 +95,22 @@ def _fans(
     n = corner_vertices.shape[0]
     parent, rel, conflict = new_forest(n)
     n_faces = face_class.shape[0]
-    triangles = n == 3 * n_faces and _all_triangles(corner_face)
+    # every face has three corners: corner c belongs to face c // 3 (loops written out
+    # here, not helpers or array expressions: each costs compile time of its own)
+    triangles = n == 3 * n_faces
+    if triangles:
+        for c in range(n):
+            if corner_face[c] != c // 3:
+                triangles = False
+                break
     # one material, group and smoothing group for the whole mesh (the common case): the
     # per-face comparisons are all true and need not be gathered
-    plain = smoothing.shape[0] == 0 or (
-        smoothing[0] != SMOOTH_OFF
-        and np.all(material == material[0])
-        and np.all(group == group[0])
-        and np.all(smoothing == smoothing[0])
-    )
+    plain = smoothing.shape[0] == 0 or smoothing[0] != SMOOTH_OFF
+    if smoothing.shape[0] != 0 and plain:
+        for f in range(n_faces):
+            if material[f] != material[0] or group[f] != group[0] or smoothing[f] != smoothing[0]:
+                plain = False
+                break
     for e in range(use_start.shape[0] - 1):
         s, t = use_start[e], use_start[e + 1]
         for i in range(s, t):
@@ -151,23 +158,15 @@ def _fans(
                 n2 = c2 - 2 if c2 % 3 == 2 else c2 + 1
             else:
                 n1, n2 = corner_next[c1], corner_next[c2]
-            if same_dir:  # both run a -> b: corners at a are c1, c2; at b, n1, n2
-                union(parent, rel, conflict, c1, c2, 1)
-                union(parent, rel, conflict, n1, n2, 1)
-            else:  # f2 runs b -> a: its corner at a is n2, at b it is c2
-                union(parent, rel, conflict, c1, n2, 0)
-                union(parent, rel, conflict, n1, c2, 0)
+            # both run a -> b: corners at a are c1, c2; at b, n1, n2. Otherwise f2 runs
+            # b -> a: its corner at a is n2, at b it is c2. (One call site per union, with
+            # a variable flip: literal 0 and 1 arguments compiled two more specialisations.)
+            flip = 1 if same_dir else 0
+            a2, b2 = (c2, n2) if same_dir else (n2, c2)
+            union(parent, rel, conflict, c1, a2, flip)
+            union(parent, rel, conflict, n1, b2, flip)
     root, parity = flatten(parent, rel)
     return root, parity, conflict
-
-
-@njit(cache=True, nogil=True)
-def _all_triangles(corner_face):
-    """Every face has three corners: corner c belongs to face c // 3."""
-    for c in range(corner_face.shape[0]):
-        if corner_face[c] != c // 3:
-            return False
-    return True
 
 
 #: ``_fan_kernel``'s weight_mode of each weighting (the weights are taken there, corner by
@@ -274,7 +273,9 @@ def _fan_kernel(
         fan_sum[r, 2] += s * unit[f, 2]
     normal = np.empty((n, 3))
     output = np.empty(n, np.int64)
-    number = np.full(2 * n_fans, -1, np.int64)  # output vertex of (fan, outward sign)
+    number = np.empty(2 * n_fans, np.int64)  # output vertex of (fan, outward sign)
+    for k in range(2 * n_fans):
+        number[k] = -1
     n_output = 0
     n_fallback = 0
     n_facing_away = 0

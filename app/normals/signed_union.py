@@ -58,7 +58,16 @@ def union(parent, rel, conflict, a, b, flip):
 
 @njit(cache=True, nogil=True)
 def new_forest(n):
-    return np.arange(n), np.zeros(n, np.uint8), np.zeros(n, np.bool_)
+    """parent (n,) int64 = arange(n), rel (n,) uint8 zeros, conflict (n,) bool zeros: filled
+    in one loop (np.arange and np.zeros each compile an implementation of their own)."""
+    parent = np.empty(n, np.int64)
+    rel = np.empty(n, np.uint8)
+    conflict = np.empty(n, np.bool_)
+    for x in range(n):
+        parent[x] = x
+        rel[x] = 0
+        conflict[x] = False
+    return parent, rel, conflict
 
 
 @njit(cache=True, nogil=True)
