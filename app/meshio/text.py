@@ -173,9 +173,10 @@ def _index_kernel(buf, starts, ends):
     else (the line reader names it). ``has_texcoord[k]``: corner k names a ``vt``.
     """
     n_faces = starts.shape[0]
-    sizes = np.zeros(n_faces, np.int64)
+    sizes = np.empty(n_faces, np.int64)  # (np.empty and loops: np.zeros compiles per dtype)
     total = 0
     for f in range(n_faces):  # corners per face
+        sizes[f] = 0
         inside = False
         for j in range(starts[f], ends[f]):
             c = buf[j]
@@ -184,10 +185,13 @@ def _index_kernel(buf, starts, ends):
                 sizes[f] += 1
             inside = not blank
         total += sizes[f]
-    vertex = np.zeros(total, np.int64)
-    texcoord = np.zeros(total, np.int64)
-    has_texcoord = np.zeros(total, np.bool_)
-    normal = np.zeros(total, np.int64)
+    vertex = np.empty(total, np.int64)
+    texcoord = np.empty(total, np.int64)
+    has_texcoord = np.empty(total, np.bool_)
+    normal = np.empty(total, np.int64)
+    for k in range(total):
+        vertex[k] = texcoord[k] = normal[k] = 0
+        has_texcoord[k] = False
     all_normals = True
     k = 0
     limit = np.int64(922337203685477580)  # parsing stops before 10 * limit + 9 overflows
@@ -198,10 +202,11 @@ def _index_kernel(buf, starts, ends):
             if c == SPACE or c == TAB or c == CR:
                 j += 1
                 continue
-            # one corner: up to three parts separated by '/'
+            # one corner: up to three parts separated by '/' (scalars, not two small arrays
+            # allocated per corner)
             part = 0
-            has = np.zeros(3, np.bool_)
-            vals = np.zeros(3, np.int64)
+            has0 = has1 = has2 = False
+            val0 = val1 = val2 = np.int64(0)
             while True:
                 neg = False
                 if j < e and (buf[j] == 43 or buf[j] == 45):  # + -
@@ -210,13 +215,21 @@ def _index_kernel(buf, starts, ends):
                     if j >= e or not (48 <= buf[j] <= 57):
                         return 1, sizes, vertex, texcoord, has_texcoord, normal, False
                 value = np.int64(0)
+                digits = False
                 while j < e and 48 <= buf[j] <= 57:
                     if value > limit:
                         return 1, sizes, vertex, texcoord, has_texcoord, normal, False
                     value = value * 10 + (buf[j] - 48)
-                    has[part] = True
+                    digits = True
                     j += 1
-                vals[part] = -value if neg else value
+                if neg:
+                    value = -value
+                if part == 0:
+                    has0, val0 = digits, value
+                elif part == 1:
+                    has1, val1 = digits, value
+                else:
+                    has2, val2 = digits, value
                 if j < e and buf[j] == SLASH:
                     part += 1
                     if part > 2:
@@ -226,14 +239,14 @@ def _index_kernel(buf, starts, ends):
                 break
             if j < e and not (buf[j] == SPACE or buf[j] == TAB or buf[j] == CR):
                 return 1, sizes, vertex, texcoord, has_texcoord, normal, False
-            if not has[0]:
+            if not has0:
                 return 1, sizes, vertex, texcoord, has_texcoord, normal, False
-            vertex[k] = vals[0]
-            if has[1]:
-                texcoord[k] = vals[1]
+            vertex[k] = val0
+            if has1:
+                texcoord[k] = val1
                 has_texcoord[k] = True
-            if has[2]:
-                normal[k] = vals[2]
+            if has2:
+                normal[k] = val2
             else:
                 all_normals = False
             k += 1

@@ -23,7 +23,7 @@ from numba import njit
 from app.mesh import PolygonMesh
 from app.normals.edges import EdgeTable
 from app.normals.face_normals import FaceNormals
-from app.normals.signed_union import flatten, new_forest, number_components, union
+from app.normals.signed_union import _find, new_forest, number_components, union
 
 #: Below this fraction of the bounding box volume a closed class's signed volume is taken
 #: as zero (a flat closed surface, e.g. two coincident sheets) and the majority rule decides.
@@ -95,12 +95,17 @@ def _classes_kernel(
         # two good neighbours are consistent when they traverse their edge in opposite directions
         flip = 1 if corner_forward[c1[i]] == corner_forward[c2[i]] else 0
         union(parent, rel, conflict, corner_face[c1[i]], corner_face[c2[i]], flip)
-    root, parity = flatten(parent, rel)
+    for x in range(n_faces):  # flatten: every face points at its root, with its parity
+        _find(parent, rel, x)
+    root, parity = parent, rel
     face_class, n_classes = number_components(root, np.empty(n_faces, np.int64))
     first_face = np.empty(n_classes, np.int64)
     orientable = np.empty(n_classes, np.bool_)
-    volume = np.zeros(n_classes)
-    majority = np.zeros(n_classes)
+    volume = np.empty(n_classes)  # zeros, filled here: np.zeros compiles per dtype
+    majority = np.empty(n_classes)
+    for k in range(n_classes):
+        volume[k] = 0.0
+        majority[k] = 0.0
     for f in range(n_faces):
         k = face_class[f]
         if root[f] == f:
@@ -111,7 +116,9 @@ def _classes_kernel(
         volume[k] += volume_term[f] * relative
         majority[k] += area[f] * relative
     # closed: every edge the class uses is used by exactly two of its corner-edges
-    open_ = np.zeros(n_classes, np.bool_)
+    open_ = np.empty(n_classes, np.bool_)
+    for k in range(n_classes):
+        open_[k] = False
     for e in range(uses.shape[0]):
         s, t = use_start[e], use_start[e + 1]
         if t - s == 1:  # a boundary

@@ -87,7 +87,9 @@ def _edge_kernel(a, b, nxt, n_vertices):
     are views of arrays sized by the corner-edges (never-touched pages cost nothing)."""
     n = a.shape[0]
     gather = b.shape[0] != n
-    count = np.zeros(n_vertices + 1, np.int64)
+    count = np.empty(n_vertices + 1, np.int64)  # zeros (np.zeros compiles per dtype)
+    for v in range(n_vertices + 1):
+        count[v] = 0
     forward = np.empty(n, np.bool_)
     for c in range(n):
         x, y = a[c], a[nxt[c]] if gather else b[c]
@@ -278,7 +280,9 @@ def _good_kernel(face_offsets, corner_edge, uses, use_start, use_corners, corner
             s = use_start[e]
             other = use_corners[s + 1] if use_corners[s] == c else use_corners[s]
             partner[c] = corner_face[other]
-    repeated = np.zeros(n_c, np.bool_)
+    repeated = np.empty(n_c, np.bool_)
+    for c in range(n_c):
+        repeated[c] = False
     for f in range(face_offsets.shape[0] - 1):
         s, e = face_offsets[f], face_offsets[f + 1]
         if e - s <= 64:

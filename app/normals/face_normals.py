@@ -110,12 +110,21 @@ def _face_kernel(vertices, offsets, corners, ratio, k_frame):
     """
     n_faces = offsets.shape[0] - 1
     frame = math.ldexp(1.0, -k_frame)
-    vector_area = np.zeros((n_faces, 3))
-    unit = np.zeros((n_faces, 3))
-    area = np.zeros(n_faces)
-    volume = np.zeros(n_faces)
-    degenerate = np.zeros(n_faces, np.bool_)
-    angle = np.zeros(corners.shape[0])
+    # zeros, filled here (np.zeros compiles once more per dtype and shape)
+    vector_area = np.empty((n_faces, 3))
+    unit = np.empty((n_faces, 3))
+    area = np.empty(n_faces)
+    volume = np.empty(n_faces)
+    degenerate = np.empty(n_faces, np.bool_)
+    angle = np.empty(corners.shape[0])
+    for f in range(n_faces):
+        vector_area[f, 0] = vector_area[f, 1] = vector_area[f, 2] = 0.0
+        unit[f, 0] = unit[f, 1] = unit[f, 2] = 0.0
+        area[f] = 0.0
+        volume[f] = 0.0
+        degenerate[f] = False
+    for c in range(corners.shape[0]):
+        angle[c] = 0.0
     for f in range(n_faces):
         s, e = offsets[f], offsets[f + 1]
         k = e - s

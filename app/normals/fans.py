@@ -25,7 +25,7 @@ from app.mesh import SMOOTH_OFF, PolygonMesh
 from app.normals.classes import Classes
 from app.normals.edges import EdgeTable
 from app.normals.face_normals import FaceNormals
-from app.normals.signed_union import flatten, new_forest, number_components, union
+from app.normals.signed_union import _find, new_forest, number_components, union
 
 #: The normal a corner gets when neither its fan nor its face has one (a fan of degenerate
 #: faces only): +Z, as Blender does for zero-area faces.
@@ -165,7 +165,9 @@ def _fans(
             a2, b2 = (c2, n2) if same_dir else (n2, c2)
             union(parent, rel, conflict, c1, a2, flip)
             union(parent, rel, conflict, n1, b2, flip)
-    root, parity = flatten(parent, rel)
+    for x in range(n):  # flatten: every corner points at its root, with its parity
+        _find(parent, rel, x)
+    root, parity = parent, rel
     return root, parity, conflict
 
 
@@ -255,7 +257,9 @@ def _fan_kernel(
     # first), so the sums are a compact (fans, 3) array rather than a (corners, 3) one;
     # in place of the roots, which are not needed any more.
     fan, n_fans = number_components(root, root)
-    fan_sum = np.zeros((n_fans, 3))
+    fan_sum = np.empty((n_fans, 3))  # zeros (np.zeros: one more compile per dtype)
+    for k in range(n_fans):
+        fan_sum[k, 0] = fan_sum[k, 1] = fan_sum[k, 2] = 0.0
     for c in range(n):
         f = corner_face[c]
         if degenerate[f]:

@@ -71,17 +71,6 @@ def new_forest(n):
 
 
 @njit(cache=True, nogil=True)
-def flatten(parent, rel):
-    """Every node's root and parity to it, (n,) int64 and (n,) uint8: ``parent`` and ``rel``
-    themselves, in place (after a find on every node, each points straight at its root with
-    its parity; a root's rel stays 0). No new arrays: for the fans' 15.7 M corners two
-    fresh ones were 142 MB of pages the kernel zeroes on first touch, every call."""
-    for x in range(parent.shape[0]):
-        _find(parent, rel, x)
-    return parent, rel
-
-
-@njit(cache=True, nogil=True)
 def number_components(root, number):
     """The component number of every node, written into ``number`` ((n,) int64; ``root``
     itself to number in place), and the number of components, numbered in node order: a
