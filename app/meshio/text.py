@@ -118,40 +118,35 @@ def line_table(buf: np.ndarray) -> tuple[np.ndarray, np.ndarray, bool]:
 
 @njit(cache=True, nogil=True)
 def _gather_kernel(buf, starts, ends):
+    """The line bodies, each followed by LF, and the tokens (space, tab or CR separated)
+    of each line, in one pass: one kernel, not two (each compiles on first use)."""
     total = 0
     for i in range(starts.shape[0]):
         total += ends[i] - starts[i] + 1
     out = np.empty(total, np.uint8)
+    counts = np.empty(starts.shape[0], np.int64)
     pos = 0
-    for i in range(starts.shape[0]):
-        for j in range(starts[i], ends[i]):
-            out[pos] = buf[j]
-            pos += 1
-        out[pos] = NL
-        pos += 1
-    return out
-
-
-def gather(buf: np.ndarray, starts: np.ndarray, ends: np.ndarray) -> np.ndarray:
-    """The bytes buf[starts[i]:ends[i]] of every line, each followed by LF, as one uint8
-    array (a compiled copy: no Python loop per line)."""
-    return _gather_kernel(buf, np.ascontiguousarray(starts, np.int64), np.ascontiguousarray(ends, np.int64))
-
-
-@njit(cache=True, nogil=True)
-def _count_kernel(buf, starts, ends):
-    counts = np.zeros(starts.shape[0], np.int64)
     for i in range(starts.shape[0]):
         inside = False
         n = 0
         for j in range(starts[i], ends[i]):
             c = buf[j]
+            out[pos] = c
+            pos += 1
             blank = c == SPACE or c == TAB or c == CR
             if not blank and not inside:
                 n += 1
             inside = not blank
         counts[i] = n
-    return counts
+        out[pos] = NL
+        pos += 1
+    return out, counts
+
+
+def gather(buf: np.ndarray, starts: np.ndarray, ends: np.ndarray) -> np.ndarray:
+    """The bytes buf[starts[i]:ends[i]] of every line, each followed by LF, as one uint8
+    array (a compiled copy: no Python loop per line)."""
+    return _gather_kernel(buf, np.ascontiguousarray(starts, np.int64), np.ascontiguousarray(ends, np.int64))[0]
 
 
 def numbers_per_line(
@@ -161,8 +156,8 @@ def numbers_per_line(
     None unless every token (space, tab or CR separated) is exactly one number."""
     starts = np.ascontiguousarray(starts, np.int64)
     ends = np.ascontiguousarray(ends, np.int64)
-    counts = _count_kernel(buf, starts, ends)
-    values = parse_numbers(_gather_kernel(buf, starts, ends), dtype)
+    text, counts = _gather_kernel(buf, starts, ends)
+    values = parse_numbers(text, dtype)
     if values is None or len(values) != int(counts.sum()):
         return None
     return values, counts
@@ -178,9 +173,10 @@ def _index_kernel(buf, starts, ends):
     else (the line reader names it). ``has_texcoord[k]``: corner k names a ``vt``.
     """
     n_faces = starts.shape[0]
-    sizes = np.zeros(n_faces, np.int64)
+    sizes = np.empty(n_faces, np.int64)  # (np.empty and loops: np.zeros compiles per dtype)
     total = 0
     for f in range(n_faces):  # corners per face
+        sizes[f] = 0
         inside = False
         for j in range(starts[f], ends[f]):
             c = buf[j]
@@ -189,10 +185,13 @@ def _index_kernel(buf, starts, ends):
                 sizes[f] += 1
             inside = not blank
         total += sizes[f]
-    vertex = np.zeros(total, np.int64)
-    texcoord = np.zeros(total, np.int64)
-    has_texcoord = np.zeros(total, np.bool_)
-    normal = np.zeros(total, np.int64)
+    vertex = np.empty(total, np.int64)
+    texcoord = np.empty(total, np.int64)
+    has_texcoord = np.empty(total, np.bool_)
+    normal = np.empty(total, np.int64)
+    for k in range(total):
+        vertex[k] = texcoord[k] = normal[k] = 0
+        has_texcoord[k] = False
     all_normals = True
     k = 0
     limit = np.int64(922337203685477580)  # parsing stops before 10 * limit + 9 overflows
@@ -203,10 +202,11 @@ def _index_kernel(buf, starts, ends):
             if c == SPACE or c == TAB or c == CR:
                 j += 1
                 continue
-            # one corner: up to three parts separated by '/'
+            # one corner: up to three parts separated by '/' (scalars, not two small arrays
+            # allocated per corner)
             part = 0
-            has = np.zeros(3, np.bool_)
-            vals = np.zeros(3, np.int64)
+            has0 = has1 = has2 = False
+            val0 = val1 = val2 = np.int64(0)
             while True:
                 neg = False
                 if j < e and (buf[j] == 43 or buf[j] == 45):  # + -
@@ -215,13 +215,21 @@ def _index_kernel(buf, starts, ends):
                     if j >= e or not (48 <= buf[j] <= 57):
                         return 1, sizes, vertex, texcoord, has_texcoord, normal, False
                 value = np.int64(0)
+                digits = False
                 while j < e and 48 <= buf[j] <= 57:
                     if value > limit:
                         return 1, sizes, vertex, texcoord, has_texcoord, normal, False
                     value = value * 10 + (buf[j] - 48)
-                    has[part] = True
+                    digits = True
                     j += 1
-                vals[part] = -value if neg else value
+                if neg:
+                    value = -value
+                if part == 0:
+                    has0, val0 = digits, value
+                elif part == 1:
+                    has1, val1 = digits, value
+                else:
+                    has2, val2 = digits, value
                 if j < e and buf[j] == SLASH:
                     part += 1
                     if part > 2:
@@ -231,14 +239,14 @@ def _index_kernel(buf, starts, ends):
                 break
             if j < e and not (buf[j] == SPACE or buf[j] == TAB or buf[j] == CR):
                 return 1, sizes, vertex, texcoord, has_texcoord, normal, False
-            if not has[0]:
+            if not has0:
                 return 1, sizes, vertex, texcoord, has_texcoord, normal, False
-            vertex[k] = vals[0]
-            if has[1]:
-                texcoord[k] = vals[1]
+            vertex[k] = val0
+            if has1:
+                texcoord[k] = val1
                 has_texcoord[k] = True
-            if has[2]:
-                normal[k] = vals[2]
+            if has2:
+                normal[k] = val2
             else:
                 all_normals = False
             k += 1

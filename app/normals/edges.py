@@ -87,7 +87,9 @@ def _edge_kernel(a, b, nxt, n_vertices):
     are views of arrays sized by the corner-edges (never-touched pages cost nothing)."""
     n = a.shape[0]
     gather = b.shape[0] != n
-    count = np.zeros(n_vertices + 1, np.int64)
+    count = np.empty(n_vertices + 1, np.int64)  # zeros (np.zeros compiles per dtype)
+    for v in range(n_vertices + 1):
+        count[v] = 0
     forward = np.empty(n, np.bool_)
     for c in range(n):
         x, y = a[c], a[nxt[c]] if gather else b[c]
@@ -129,7 +131,9 @@ def _edge_kernel(a, b, nxt, n_vertices):
             for i in range(e - s):
                 order[s + i] = seg[idx[i]]
                 key[s + i] = segk[idx[i]]
-    corner_edge = np.full(n, -1, np.int64)
+    corner_edge = np.empty(n, np.int64)  # -1 where no edge (np.full: one more compile)
+    for c in range(n):
+        corner_edge[c] = -1
     starts = np.empty(m + 1, np.int64)
     verts = np.empty((m, 2), np.int64)
     n_edges = 0
@@ -157,7 +161,9 @@ def stable_argsort(keys):
     out rather than numba's ``np.argsort`` (two sort kinds, each a compiled specialisation):
     the engine's cold first call went from 7.8 to 7.0 s of CPU with it."""
     n = keys.shape[0]
-    idx = np.arange(n)
+    idx = np.empty(n, np.int64)
+    for i in range(n):
+        idx[i] = i
     tmp = np.empty(n, np.int64)
     width = 1
     while width < n:
@@ -266,14 +272,17 @@ def _good_kernel(face_offsets, corner_edge, uses, use_start, use_corners, corner
     order, as (edge, c1, c2) with c1 < c2. A face's partners (the faces across its 2-use
     edges) are compared pairwise: O(C) for faces up to 64 corners, a sort beyond."""
     n_c = corner_edge.shape[0]
-    partner = np.full(n_c, -1, np.int64)
+    partner = np.empty(n_c, np.int64)
     for c in range(n_c):
+        partner[c] = -1
         e = corner_edge[c]
         if e >= 0 and uses[e] == 2:
             s = use_start[e]
             other = use_corners[s + 1] if use_corners[s] == c else use_corners[s]
             partner[c] = corner_face[other]
-    repeated = np.zeros(n_c, np.bool_)
+    repeated = np.empty(n_c, np.bool_)
+    for c in range(n_c):
+        repeated[c] = False
     for f in range(face_offsets.shape[0] - 1):
         s, e = face_offsets[f], face_offsets[f + 1]
         if e - s <= 64:

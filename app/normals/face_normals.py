@@ -110,12 +110,21 @@ def _face_kernel(vertices, offsets, corners, ratio, k_frame):
     """
     n_faces = offsets.shape[0] - 1
     frame = math.ldexp(1.0, -k_frame)
-    vector_area = np.zeros((n_faces, 3))
-    unit = np.zeros((n_faces, 3))
-    area = np.zeros(n_faces)
-    volume = np.zeros(n_faces)
-    degenerate = np.zeros(n_faces, np.bool_)
-    angle = np.zeros(corners.shape[0])
+    # zeros, filled here (np.zeros compiles once more per dtype and shape)
+    vector_area = np.empty((n_faces, 3))
+    unit = np.empty((n_faces, 3))
+    area = np.empty(n_faces)
+    volume = np.empty(n_faces)
+    degenerate = np.empty(n_faces, np.bool_)
+    angle = np.empty(corners.shape[0])
+    for f in range(n_faces):
+        vector_area[f, 0] = vector_area[f, 1] = vector_area[f, 2] = 0.0
+        unit[f, 0] = unit[f, 1] = unit[f, 2] = 0.0
+        area[f] = 0.0
+        volume[f] = 0.0
+        degenerate[f] = False
+    for c in range(corners.shape[0]):
+        angle[c] = 0.0
     for f in range(n_faces):
         s, e = offsets[f], offsets[f + 1]
         k = e - s
@@ -131,7 +140,8 @@ def _face_kernel(vertices, offsets, corners, ratio, k_frame):
         big = 0.0
         for i in range(1, k):
             j = corners[s + i]
-            big = max(big, abs(vertices[j, 0] - o0), abs(vertices[j, 1] - o1), abs(vertices[j, 2] - o2))
+            # max of two at a time, folded left like max(a, b, c, d) (each arity compiles)
+            big = max(max(max(big, abs(vertices[j, 0] - o0)), abs(vertices[j, 1] - o1)), abs(vertices[j, 2] - o2))
         if not np.isfinite(big):
             unit_scale = frame
             in_frame = True
@@ -139,7 +149,7 @@ def _face_kernel(vertices, offsets, corners, ratio, k_frame):
             for i in range(1, k):
                 j = corners[s + i]
                 a0, a1, a2 = vertices[j, 0], vertices[j, 1], vertices[j, 2]
-                big = max(big, abs(a0 * frame - o0 * frame), abs(a1 * frame - o1 * frame))
+                big = max(max(big, abs(a0 * frame - o0 * frame)), abs(a1 * frame - o1 * frame))
                 big = max(big, abs(a2 * frame - o2 * frame))
         if big == 0.0:  # every corner at one point (or one corner)
             degenerate[f] = True

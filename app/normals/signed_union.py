@@ -58,18 +58,16 @@ def union(parent, rel, conflict, a, b, flip):
 
 @njit(cache=True, nogil=True)
 def new_forest(n):
-    return np.arange(n), np.zeros(n, np.uint8), np.zeros(n, np.bool_)
-
-
-@njit(cache=True, nogil=True)
-def flatten(parent, rel):
-    """Every node's root and parity to it, (n,) int64 and (n,) uint8: ``parent`` and ``rel``
-    themselves, in place (after a find on every node, each points straight at its root with
-    its parity; a root's rel stays 0). No new arrays: for the fans' 15.7 M corners two
-    fresh ones were 142 MB of pages the kernel zeroes on first touch, every call."""
-    for x in range(parent.shape[0]):
-        _find(parent, rel, x)
-    return parent, rel
+    """parent (n,) int64 = arange(n), rel (n,) uint8 zeros, conflict (n,) bool zeros: filled
+    in one loop (np.arange and np.zeros each compile an implementation of their own)."""
+    parent = np.empty(n, np.int64)
+    rel = np.empty(n, np.uint8)
+    conflict = np.empty(n, np.bool_)
+    for x in range(n):
+        parent[x] = x
+        rel[x] = 0
+        conflict[x] = False
+    return parent, rel, conflict
 
 
 @njit(cache=True, nogil=True)
