@@ -92,7 +92,9 @@ def components(n, a, b):
     """(n,) int64 component number of every node of the graph with edges a[k] - b[k], and
     the number of components, numbered as ``number_components`` does."""
     parent, rel, conflict = new_forest(n)
+    flip = np.int64(0)  # a variable of the callers' type: a literal 0 compiles one more specialisation of union
     for k in range(a.shape[0]):
-        union(parent, rel, conflict, a[k], b[k], 0)
-    root, _ = flatten(parent, rel)
-    return number_components(root)
+        union(parent, rel, conflict, a[k], b[k], flip)
+    for x in range(n):  # flatten: every node points at its root
+        _find(parent, rel, x)
+    return number_components(parent, parent)
