@@ -504,7 +504,9 @@ def run(args) -> int:
     if not Path(args.mesh).is_file():
         raise PhongError(f"{args.mesh}: no such file")
     if args.screenshot:
-        check_outputs([args.mesh], [("--screenshot", args.screenshot)])
+        from app.render.materials import material_inputs
+
+        check_outputs([args.mesh, *material_inputs(args)], [("--screenshot", args.screenshot)])
     window = open_window(size, "phong-revisited")
     try:
         viewer = Viewer(window, glfw.get_framebuffer_size(window), args.mesh, args.mode, view, args.samples,

@@ -49,6 +49,24 @@ def test_output_that_is_the_input_through_another_name_is_refused(tmp_path):
     assert digest(src) == before
 
 
+@pytest.mark.parametrize(
+    ("command", "option"),
+    [("render", "--texture"), ("render", "--environment"), ("view", "--texture"), ("view", "--environment")],
+)
+def test_an_image_output_that_is_the_texture_or_environment_is_refused(tmp_path, command, option):
+    """The texture and the environment are inputs too: render's -o and view's --screenshot
+    may not overwrite them, through their own name or a link (checked before any window)."""
+    image = tmp_path / "image.png"
+    image.write_bytes((ROOT / "meshes" / "real" / "spot_texture.png").read_bytes())
+    (tmp_path / "link.png").symlink_to(image)
+    before = digest(image)
+    spot = ROOT / "meshes" / "real" / "spot.obj"
+    for out in (image, tmp_path / "link.png"):
+        flag = ["-o", out] if command == "render" else ["--screenshot", out, "--exit-after", "1"]
+        one_line_error(run(command, spot, *flag, option, image), "input file", "refusing to overwrite an input")
+    assert digest(image) == before
+
+
 def test_two_inputs_with_one_output_name_are_refused(tmp_path):
     (tmp_path / "a").mkdir()
     (tmp_path / "b").mkdir()

@@ -235,7 +235,9 @@ def run(args) -> int:
         raise PhongError(f"{out}: unknown image extension {out.suffix!r}, expected .png or .exr")
     if args.aov != "beauty" and out.suffix.lower() != ".exr":
         raise PhongError(f"{out}: the {args.aov} AOV is float data, expected an .exr file")
-    check_outputs([args.mesh], [("output image", out)])
+    from app.render.materials import material_inputs
+
+    check_outputs([args.mesh, *material_inputs(args)], [("output image", out)])
     rig = rig_from_args(args)
     scanline = getattr(args, "renderer", "gpu") == "scanline"
     geometry_kind = getattr(args, "geometry", "flat")

@@ -368,6 +368,15 @@ def add_material_arguments(p) -> None:
     )
 
 
+def material_inputs(args) -> list[str]:
+    """The image files --texture and --environment read (not the built-in 'default'): inputs
+    that an output must not overwrite."""
+    images = [getattr(args, "texture", None)]
+    environment = getattr(args, "environment", None)
+    images.append(environment if environment != "default" else None)
+    return [p for p in images if p is not None]
+
+
 def environment_texture(spec: str) -> Texture:
     """--environment IMAGE or 'default' -> the environment Texture."""
     if spec == "default":
