@@ -310,6 +310,23 @@ def test_glb_uv_follows_gltf_convention_in_the_file(tmp_path):
     assert {(float(u), float(v)) for u, v in stored.round(6)} == expect
 
 
+def test_glb_with_uv_and_no_image_has_a_plain_white_material(tmp_path):
+    """uv without a texture image: the file's material is white with no texture (trimesh's
+    default would be a grey 2 x 2 texture with a 0.4 base colour), and reading it back finds
+    no texture to draw."""
+    mesh = seam_square()
+    save_mesh(tmp_path / "s.glb", mesh, compute_normals(mesh))
+    raw = (tmp_path / "s.glb").read_bytes()
+    (json_len,) = struct.unpack_from("<I", raw, 12)
+    doc = json.loads(raw[20 : 20 + json_len])
+    assert "textures" not in doc and "images" not in doc
+    (material,) = doc["materials"]
+    assert material["pbrMetallicRoughness"].get("baseColorFactor", [1, 1, 1, 1]) == [1, 1, 1, 1]
+    assert "baseColorTexture" not in material["pbrMetallicRoughness"]
+    back = load_mesh(tmp_path / "s.glb")
+    assert back.texture_image is None and back.corner_uv is not None
+
+
 def test_glb_scene_of_several_meshes_and_transforms_is_flattened(tmp_path):
     import trimesh
 

@@ -239,9 +239,10 @@ def write_glb(path, positions, normals, face_offsets, corners, uv=None, image=No
     tri = fan_triangles(face_offsets, corners)
     visual = None
     if uv is not None:
-        material = None
-        if image is not None:
-            material = trimesh.visual.material.PBRMaterial(baseColorTexture=pil_image(image))
+        # without an image, a plain white material: left None, trimesh would fill in its
+        # default one, a grey 2 x 2 texture with a 0.4 base colour, which readers then draw
+        texture = pil_image(image) if image is not None else None
+        material = trimesh.visual.material.PBRMaterial(baseColorFactor=[255, 255, 255, 255], baseColorTexture=texture)
         visual = trimesh.visual.TextureVisuals(uv=uv, material=material)
     mesh = trimesh.Trimesh(positions, tri, vertex_normals=normals, visual=visual, process=False)
     data = mesh.export(file_type="glb")
