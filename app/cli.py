@@ -26,7 +26,7 @@ def _normals_parser(sub):
         description="Orient every face and give each vertex one normal per fan, for any polygon "
         "soup: flipped, non-manifold or non-orientable meshes included.",
     )
-    p.add_argument("inputs", nargs="+", metavar="IN", help="OBJ, OFF, PLY or STL file(s)")
+    p.add_argument("inputs", nargs="+", metavar="IN", help="OBJ, OFF, PLY, STL or glTF (.glb, .gltf) file(s)")
     p.add_argument(
         "-o",
         "--output",

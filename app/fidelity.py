@@ -436,10 +436,11 @@ def add_parser(sub) -> None:
         help="decimate dense meshes and measure each shading method's normals against the dense ones",
         description=__doc__.split("\n\n")[0].split(": ", 1)[1],
     )
-    p.add_argument("dense", nargs="+", metavar="DENSE", help="dense meshes (OBJ, OFF, PLY, STL)")
+    p.add_argument("dense", nargs="+", metavar="DENSE", help="dense meshes (OBJ, OFF, PLY, STL or glTF)")
     p.add_argument("--faces", default=",".join(map(str, DEFAULT_FACES)), help="target face counts (default 1000,4000)")
     p.add_argument("--views", type=int, default=6, help="views spread over the sphere (default 6)")
-    p.add_argument("--size", default=f"{DEFAULT_SIZE[0]}x{DEFAULT_SIZE[1]}", metavar="WxH", help="image size")
+    p.add_argument("--size", default=f"{DEFAULT_SIZE[0]}x{DEFAULT_SIZE[1]}", metavar="WxH",
+                   help=f"image size (default {DEFAULT_SIZE[0]}x{DEFAULT_SIZE[1]})")  # fmt: skip
     p.add_argument("--crease", default="none,40", metavar="DEG,...", help="engine rows per crease angle (none,40)")
     p.add_argument(
         "-o",

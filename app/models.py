@@ -160,7 +160,8 @@ def write_models(folder) -> list:
 
 
 def add_parser(sub) -> None:
-    p = sub.add_parser("models", help="write the paper's models (Plates A and B) as OBJ files")
+    p = sub.add_parser("models", help="write the paper's models (Plates A and B) as OBJ files",
+                       description="Write the coarse and dense models of Plates A and B as OBJ files.")  # fmt: skip
     p.add_argument("-o", "--output", default="meshes", metavar="DIR", help="folder (default ./meshes, made if missing)")
     p.set_defaults(run=_run)
 

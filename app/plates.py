@@ -53,7 +53,8 @@ SAMPLES = 4
 def add_parser(sub) -> None:
     p = sub.add_parser(
         "plates",
-        help="reproduce the paper: Plates A and B, figure 4 and the normal-error table (headless)",
+        help="reproduce the paper: Plates A to D and Spot, figure 4, the error tables, fidelity and the "
+        "scanline plate (headless)",
         description="Render the paper's plates and figure 4 and measure the interpolation error.",
     )
     p.add_argument("-o", "--output", default="screenshots", metavar="DIR", help="output folder (default screenshots/)")

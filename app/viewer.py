@@ -49,7 +49,13 @@ def add_parser(sub) -> None:
         description="Open a window on MESH (default: the Plate A model).\n\n" + KEYS_HELP,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    p.add_argument("mesh", nargs="?", default=str(DEFAULT_MESH), metavar="MESH", help="OBJ, OFF, PLY or STL file")
+    p.add_argument(
+        "mesh",
+        nargs="?",
+        default=str(DEFAULT_MESH),
+        metavar="MESH",
+        help="OBJ, OFF, PLY, STL or glTF (.glb, .gltf) file",
+    )
     p.add_argument("--mode", default="quadratic", help=f"shading: {', '.join(MODES)} (default quadratic)")
     p.add_argument("--size", default="960x720", metavar="WxH", help="window size (default 960x720)")
     add_view_arguments(p)
@@ -67,7 +73,7 @@ def add_parser(sub) -> None:
 
     add_material_arguments(p)
     p.add_argument("--keys", default="", metavar='"s d"', help="key presses to replay first (space-separated; "
-                   "names: space, esc, 1-4, letters, drop:PATH; default none)")  # fmt: skip
+                   "names: space, esc, 1-5, letters, drop:PATH; default none)")  # fmt: skip
     p.add_argument(
         "--exit-after", type=count, default=None, metavar="N", help="render N frames, then exit (default: run)"
     )

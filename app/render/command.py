@@ -18,11 +18,11 @@ RENDERERS = ("gpu", "scanline")
 def add_parser(sub) -> None:
     p = sub.add_parser(
         "render",
-        help="render a mesh offscreen (EGL) with flat, gouraud, linear or quadratic shading",
+        help="render a mesh offscreen (EGL) with flat, gouraud, linear, quadratic or pn shading",
         description="Render a mesh headless. The quadratic mode is the paper's section 4: along every edge "
         "n(s) = n0 + a s + b s^2 with b = 3 ((n0+n1).D / D^2) D.",
     )
-    p.add_argument("mesh", metavar="MESH", help="OBJ, OFF, PLY or STL file")
+    p.add_argument("mesh", metavar="MESH", help="OBJ, OFF, PLY, STL or glTF (.glb, .gltf) file")
     p.add_argument("-o", "--output", required=True, metavar="OUT", help="image file: .png or .exr")
     p.add_argument("--mode", default="quadratic", help=f"shading: {', '.join(MODES)} (default quadratic)")
     p.add_argument("--size", default="800x600", metavar="WxH", help="image size in pixels (default 800x600)")
