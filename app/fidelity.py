@@ -399,6 +399,7 @@ def plot(path: Path, results: list[dict]) -> None:
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib.ticker import FormatStrFormatter, LogLocator
 
     from app.meshio.atomic import atomic_output
 
@@ -413,17 +414,27 @@ def plot(path: Path, results: list[dict]) -> None:
         for (method, source, normals, crease), pts in sorted(lines.items(), key=lambda kv: kv[0][:2]):
             pts.sort()
             label = f"{method}, {normals} normals" + ("" if crease is None else f", crease {crease:g}")
-            ax.plot(*zip(*pts), styles.get(source, "-."), marker="o", ms=3, color=colors[method], label=label)
-        ax.set_xscale("log")
-        ax.set_yscale("log")
+            ax.plot(*zip(*pts), styles.get(source, "-."), marker="o", ms=4, color=colors[method], label=label)
+        faces = sorted({r["faces"] for r in res["rows"]})
+        if len(faces) > 1:  # one face count has no range to put on a log axis
+            ax.set_xscale("log")
+            ax.set_yscale("log")
+            ax.yaxis.set_minor_locator(LogLocator(subs=(1.5, 2, 3, 4, 5, 6, 7, 8, 9)))
+        ax.set_xticks(faces, [f"{f:,}" for f in faces])
+        ax.xaxis.set_minor_formatter(FormatStrFormatter(""))
+        for axis in (ax.yaxis,):  # plain numbers, not 1.7x10^1
+            axis.set_major_formatter(FormatStrFormatter("%g"))
+            axis.set_minor_formatter(FormatStrFormatter("%g"))
+        ax.tick_params(axis="y", which="minor", labelsize=6)
         ax.set_xlabel("faces of the decimated mesh")
         ax.set_ylabel("mean angle to the dense normals (degrees)")
         ax.set_title(f"{Path(res['file']).name} ({res['dense_faces']:,} faces)", fontsize=9)
         ax.grid(True, which="both", alpha=0.3)
-    axes[0][-1].legend(fontsize=6, loc="upper right")
+    handles, labels = axes[0][-1].get_legend_handles_labels()
+    fig.legend(handles, labels, fontsize=7, loc="center left", bbox_to_anchor=(1.0, 0.5), frameon=False)
     fig.tight_layout()
     buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=110)
+    fig.savefig(buf, format="png", dpi=110, bbox_inches="tight")
     plt.close(fig)
     with atomic_output(path, "wb") as fh:
         fh.write(buf.getvalue())

@@ -314,3 +314,19 @@ def test_the_image_does_not_depend_on_the_units_or_the_place_of_the_mesh(rendere
     np.testing.assert_allclose(b.beauty[both], a.beauty[both], atol=2 / 255)
     if scale * 1.1 + abs(offset) < 3e38:  # the position AOV is float32
         np.testing.assert_allclose(b.position[both], a.position[both] * scale + offset, rtol=1e-5, atol=1e-5 * scale)
+
+
+def test_a_mesh_of_zero_area_faces_renders_empty_and_says_so(tmp_path):
+    """Every face degenerate (a point, a line): exit 0, a transparent image, and a note that
+    no face covers a pixel and how many have zero area; a visible mesh gets no note."""
+    from cli_helpers import run
+
+    src = tmp_path / "flat.obj"
+    src.write_text("v 0 0 0\nv 0 0 0\nv 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\nf 1 4 5\n")
+    p = run("render", src, "-o", tmp_path / "flat.png", "--size", "64x48")
+    assert p.returncode == 0, p.stderr
+    assert "the image is empty" in p.stderr and "(2 of its 2 faces have zero area)" in p.stderr
+    assert not (read_image(tmp_path / "flat.png")[..., 3] > 0).any()
+    src.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 0\nf 1 2 3\nf 1 4 2\n")
+    p = run("render", src, "-o", tmp_path / "tri.png", "--size", "64x48")
+    assert p.returncode == 0 and "empty" not in p.stderr, p.stderr
