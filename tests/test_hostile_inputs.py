@@ -143,7 +143,9 @@ def _check(capsys, tmp_path, src: bytes, content: bytes, expect: str):
             assert len(lines) == 1 and name.split("\n")[0] in lines[0], f"{command}: {err!r}"
             assert not out.exists()
         else:
-            assert err.strip() == "", f"{command} {name!r} succeeded but said: {err}"
+            # a success says nothing on stderr but notes (an empty image: every face of zero area)
+            said = [line for line in err.strip().splitlines() if not line.startswith("phong-revisited: note: ")]
+            assert said == [], f"{command} {name!r} succeeded but said: {err}"
             assert out.is_file()
             if command == "normals":
                 from app.meshio import load_mesh
