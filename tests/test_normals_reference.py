@@ -110,3 +110,32 @@ def test_edge_table_reads_the_next_vertex_as_the_given_end_vertices(mesh):
     given_b = corner_edge_table(a, a[mesh.corner_next], mesh.n_vertices)
     for name in ("corner_edge", "corner_forward", "edge_vertices", "uses", "use_corners", "use_start"):
         assert np.array_equal(getattr(by_next, name), getattr(given_b, name)), name
+
+
+def test_int64_indices_of_huge_meshes_give_the_same_results(monkeypatch):
+    """The passes keep their indices in int32 up to INDEX_LIMIT corners, vertices and faces
+    and in int64 beyond; with the limit at 0 every mesh takes the int64 path: same results,
+    field by field and bit for bit (a fan of 40 triangles: an edge bucket above the
+    insertion sort's 32; a 70-gon: a face above the pairwise partner check's 64)."""
+    import app.normals.edges as edges_module
+
+    ring = np.linspace(0, 2 * np.pi, 70, endpoint=False)
+    rim = np.stack([np.cos(ring), np.sin(ring), 0.1 * np.sin(3 * ring)], axis=1)
+    verts = np.vstack([rim, [[0.0, 0.0, 1.0]]])
+    faces = [list(range(70))] + [[70, i, (i + 1) % 70] if i % 3 else [70, (i + 1) % 70, i] for i in range(40)]
+    meshes = [PolygonMesh.from_faces(verts, faces), moebius(), cubes_sharing_edge(), loop_back()[0], v_fold()]
+    options = [{}, {"weights": "uniform", "crease_deg": 30.0, "sharp_corners": "face"}]
+    for mesh in meshes:
+        for option in options:
+            small = compute_normals(mesh, **option)
+            with monkeypatch.context() as m:
+                m.setattr(edges_module, "INDEX_LIMIT", 0)
+                huge = compute_normals(mesh, **option)
+            assert small.passes[1].use_corners.dtype == np.int32
+            assert huge.passes[1].use_corners.dtype == np.int64
+            for name in ("face_normal", "face_sign", "face_class", "corner_normal", "corner_output"):
+                a, b = getattr(small, name), getattr(huge, name)
+                assert a.dtype == b.dtype and a.tobytes() == b.tobytes(), name
+            for name in ("corner_edge", "edge_vertices", "uses", "use_corners", "use_start"):
+                assert np.array_equal(getattr(small.passes[1], name), getattr(huge.passes[1], name)), name
+            assert small.n_output == huge.n_output

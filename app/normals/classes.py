@@ -69,8 +69,8 @@ def equivalence_classes(
     vol_eps = VOLUME_EPS * max(float(np.prod(np.maximum(extent, 1e-300))), 1e-300)
     face_class, face_sign, orientable, closed, first_face = _classes_kernel(
         np.int64(mesh.n_faces),
-        np.ascontiguousarray(c1, dtype=np.int64),
-        np.ascontiguousarray(c2, dtype=np.int64),
+        np.ascontiguousarray(c1, dtype=edges.use_corners.dtype),
+        np.ascontiguousarray(c2, dtype=edges.use_corners.dtype),
         mesh.corner_face,
         edges.corner_forward,
         fn.volume_term,
@@ -90,15 +90,18 @@ def _classes_kernel(
     """Pass 2 in one compiled function: the union-find with parity over the good edges, the
     classes numbered by their first face, each class's signed volume and area-weighted
     winding (summed in face order), which classes are closed, and the face signs."""
-    parent, rel, conflict = new_forest(n_faces)
+    parent, rel, conflict = new_forest(n_faces, c1)  # of the index dtype of c1
     for i in range(c1.shape[0]):
         # two good neighbours are consistent when they traverse their edge in opposite directions
         flip = 1 if corner_forward[c1[i]] == corner_forward[c2[i]] else 0
         union(parent, rel, conflict, corner_face[c1[i]], corner_face[c2[i]], flip)
     for x in range(n_faces):  # flatten: every face points at its root, with its parity
         _find(parent, rel, x)
-    root, parity = parent, rel
-    face_class, n_classes = number_components(root, np.empty(n_faces, np.int64))
+    # classes numbered in place of the roots (number_components' one specialisation, the
+    # fans' in-place call), copied into the (F,) int64 face_class below
+    number, n_classes = number_components(parent, parent)
+    parity = rel
+    face_class = np.empty(n_faces, np.int64)
     first_face = np.empty(n_classes, np.int64)
     orientable = np.empty(n_classes, np.bool_)
     volume = np.empty(n_classes)  # zeros, filled here: np.zeros compiles per dtype
@@ -106,11 +109,14 @@ def _classes_kernel(
     for k in range(n_classes):
         volume[k] = 0.0
         majority[k] = 0.0
+    seen = 0
     for f in range(n_faces):
-        k = face_class[f]
-        if root[f] == f:
+        k = number[f]
+        face_class[f] = k
+        if k == seen:  # a new number: f is its class's root, the class's first face
             first_face[k] = f
             orientable[k] = not conflict[f]
+            seen += 1
         relative = -1.0 if parity[f] == 1 else 1.0  # sign relative to the class's first face
         # signed volume by the divergence theorem: V = 1/6 sum_f c_f . N_f (N_f Newell's vector)
         volume[k] += volume_term[f] * relative
@@ -122,19 +128,19 @@ def _classes_kernel(
     for e in range(uses.shape[0]):
         s, t = use_start[e], use_start[e + 1]
         if t - s == 1:  # a boundary
-            open_[face_class[corner_face[use_corners[s]]]] = True
+            open_[number[corner_face[use_corners[s]]]] = True
         elif t - s == 2:
-            k1 = face_class[corner_face[use_corners[s]]]
-            k2 = face_class[corner_face[use_corners[s + 1]]]
+            k1 = number[corner_face[use_corners[s]]]
+            k2 = number[corner_face[use_corners[s + 1]]]
             if k1 != k2:
                 open_[k1] = True
                 open_[k2] = True
         else:  # three or more uses: count each class's uses on the edge
             for i in range(s, t):
-                k = face_class[corner_face[use_corners[i]]]
+                k = number[corner_face[use_corners[i]]]
                 same = 0
                 for j in range(s, t):
-                    if face_class[corner_face[use_corners[j]]] == k:
+                    if number[corner_face[use_corners[j]]] == k:
                         same += 1
                 if same != 2:
                     open_[k] = True
@@ -148,6 +154,6 @@ def _classes_kernel(
             class_sign[k] = -1.0 if majority[k] < 0 else 1.0
     face_sign = np.empty(n_faces, np.int8)
     for f in range(n_faces):
-        g = class_sign[face_class[f]]
+        g = class_sign[number[f]]
         face_sign[f] = np.int8(-g if parity[f] == 1 else g)
     return face_class, face_sign, orientable, closed, first_face

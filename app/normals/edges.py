@@ -21,13 +21,16 @@ class EdgeTable:
 
     Attributes
     ----------
-    corner_edge : (C,) int64, edge of the corner-edge starting at corner c, -1 if none
+    corner_edge : (C,) index dtype, edge of the corner-edge starting at corner c, -1 if none
     corner_forward : (C,) bool, the corner-edge runs from the lower to the higher vertex
-    edge_vertices : (E, 2) int64, (lower, higher) vertex index
-    uses : (E,) int64, number of corner-edges on each edge
-    use_corners : (U,) int64, corners grouped by edge (edge e owns
+    edge_vertices : (E, 2) index dtype, (lower, higher) vertex index
+    uses : (E,) index dtype, number of corner-edges on each edge
+    use_corners : (U,) index dtype, corners grouped by edge (edge e owns
         ``use_corners[use_start[e]:use_start[e + 1]]``)
-    use_start : (E + 1,) int64
+    use_start : (E + 1,) index dtype
+
+    The index dtype is int32, or int64 for a mesh with more than INDEX_LIMIT corners,
+    vertices or faces (:func:`index_dtype`): half the memory traffic of the passes.
     """
 
     corner_edge: np.ndarray
@@ -42,12 +45,26 @@ class EdgeTable:
         return len(self.uses)
 
 
+#: The largest count (of corners, vertices or faces) whose indices the passes keep in int32.
+INDEX_LIMIT = 2**31 - 1
+
+
+def index_dtype(*counts: int) -> type:
+    """The dtype of the passes' internal index arrays: int32 where every count is at most
+    INDEX_LIMIT (each index and each count of them fits), else int64. The kernels take
+    their dtype from their input arrays, so the int64 variant is compiled only if used."""
+    return np.int32 if max(counts, default=0) <= INDEX_LIMIT else np.int64
+
+
 def edge_table(mesh: PolygonMesh) -> EdgeTable:
     """Group the corner-edges of a mesh by their unordered vertex pair, in O(C)."""
-    return corner_edge_table(mesh.corner_vertices, None, mesh.n_vertices, mesh.corner_next)
+    dtype = index_dtype(mesh.n_corners, mesh.n_vertices, mesh.n_faces)
+    return corner_edge_table(mesh.corner_vertices, None, mesh.n_vertices, mesh.corner_next, dtype)
 
 
-def corner_edge_table(a: np.ndarray, b: np.ndarray | None, n_vertices: int, nxt: np.ndarray | None = None) -> EdgeTable:
+def corner_edge_table(
+    a: np.ndarray, b: np.ndarray | None, n_vertices: int, nxt: np.ndarray | None = None, dtype: type | None = None
+) -> EdgeTable:
     """Group corner-edges a[c] -> b[c] ((C,) int64 vertex ids below ``n_vertices``) by their
     unordered vertex pair: a mesh's, or those of any list of polygons (the renderer's
     triangle pairs use it on fanned triangles, corner-edge 3 t + k).
@@ -59,7 +76,12 @@ def corner_edge_table(a: np.ndarray, b: np.ndarray | None, n_vertices: int, nxt:
     With ``nxt`` ((C,) int64) instead of ``b``, b is ``a[nxt]``, read in the kernel: a mesh's
     corner-edges end at the next corner's vertex, and the gathered (C,) array was 126 MB
     of fresh pages per call at 5 M faces.
+
+    The table's arrays are of ``dtype`` (default: ``index_dtype`` of the corner-edges and
+    vertices).
     """
+    if dtype is None:
+        dtype = index_dtype(len(a), n_vertices)
     a = np.ascontiguousarray(a, dtype=np.int64)
     if b is None:
         b = np.zeros(0, np.int64)
@@ -67,7 +89,9 @@ def corner_edge_table(a: np.ndarray, b: np.ndarray | None, n_vertices: int, nxt:
     else:
         b = np.ascontiguousarray(b, dtype=np.int64)
         nxt = np.zeros(0, np.int64)
-    corner_edge, forward, order, use_start, uses, edge_vertices = _edge_kernel(a, b, nxt, np.int64(n_vertices))
+    corner_edge, forward, order, use_start, uses, edge_vertices = _edge_kernel(
+        a, b, nxt, np.int64(n_vertices), np.empty(0, dtype)
+    )
     return EdgeTable(
         corner_edge=corner_edge,
         corner_forward=forward,
@@ -79,15 +103,17 @@ def corner_edge_table(a: np.ndarray, b: np.ndarray | None, n_vertices: int, nxt:
 
 
 @njit(cache=True, nogil=True)
-def _edge_kernel(a, b, nxt, n_vertices):
+def _edge_kernel(a, b, nxt, n_vertices, proto):
     """The counting sort of ``corner_edge_table``. Each bucket keeps the higher vertex of its
     corner-edges beside them (``key``), so the sort inside a bucket and the numbering of the
     edges read one contiguous array instead of gathering a[c], b[c] again at random.
     Corner-edge c ends at ``b[c]``, or at ``a[nxt[c]]`` where ``b`` is empty. The results
-    are views of arrays sized by the corner-edges (never-touched pages cost nothing)."""
+    are views of arrays sized by the corner-edges (never-touched pages cost nothing), of
+    the dtype of ``proto`` (an empty array)."""
     n = a.shape[0]
+    dt = proto.dtype
     gather = b.shape[0] != n
-    count = np.empty(n_vertices + 1, np.int64)  # zeros (np.zeros compiles per dtype)
+    count = np.empty(n_vertices + 1, dt)  # zeros (np.zeros compiles per dtype)
     for v in range(n_vertices + 1):
         count[v] = 0
     forward = np.empty(n, np.bool_)
@@ -99,8 +125,8 @@ def _edge_kernel(a, b, nxt, n_vertices):
     for v in range(n_vertices):
         count[v + 1] += count[v]
     m = count[n_vertices]
-    order = np.empty(m, np.int64)
-    key = np.empty(m, np.int64)
+    order = np.empty(m, dt)
+    key = np.empty(m, dt)
     fill = count[:-1].copy()
     for c in range(n):
         x, y = a[c], a[nxt[c]] if gather else b[c]
@@ -131,11 +157,11 @@ def _edge_kernel(a, b, nxt, n_vertices):
             for i in range(e - s):
                 order[s + i] = seg[idx[i]]
                 key[s + i] = segk[idx[i]]
-    corner_edge = np.empty(n, np.int64)  # -1 where no edge (np.full: one more compile)
+    corner_edge = np.empty(n, dt)  # -1 where no edge (np.full: one more compile)
     for c in range(n):
         corner_edge[c] = -1
-    starts = np.empty(m + 1, np.int64)
-    verts = np.empty((m, 2), np.int64)
+    starts = np.empty(m + 1, dt)
+    verts = np.empty((m, 2), dt)
     n_edges = 0
     for v in range(n_vertices):
         prev_hi = -1
@@ -149,7 +175,7 @@ def _edge_kernel(a, b, nxt, n_vertices):
                 prev_hi = hi
             corner_edge[order[i]] = n_edges - 1
     starts[n_edges] = m
-    uses = np.empty(n_edges, np.int64)
+    uses = np.empty(n_edges, dt)
     for e in range(n_edges):
         uses[e] = starts[e + 1] - starts[e]
     return corner_edge, forward, order, starts[: n_edges + 1], uses, verts[:n_edges]
@@ -157,7 +183,7 @@ def _edge_kernel(a, b, nxt, n_vertices):
 
 @njit(cache=True, nogil=True)
 def stable_argsort(keys):
-    """(n,) int64: a stable argsort of (n,) int64 keys, by a bottom-up merge sort. Written
+    """(n,) int64: a stable argsort of (n,) integer keys, by a bottom-up merge sort. Written
     out rather than numba's ``np.argsort`` (two sort kinds, each a compiled specialisation):
     the engine's cold first call went from 7.8 to 7.0 s of CPU with it."""
     n = keys.shape[0]
@@ -197,7 +223,7 @@ def two_use_edges(edges: EdgeTable):
 
     Returns
     -------
-    edge : (M,) int64; c1, c2 : (M,) int64, the two corners (c1 < c2)
+    edge : (M,) int64; c1, c2 : (M,) index dtype, the two corners (c1 < c2)
     """
     edge = np.flatnonzero(edges.uses == 2)
     s = edges.use_start[edge]
@@ -210,7 +236,7 @@ def multi_use_edges(edges: EdgeTable):
 
     Returns
     -------
-    edge : (U,) int64, the edge of each use; corner : (U,) int64, its corner-edge
+    edge : (U,) int64, the edge of each use; corner : (U,) index dtype, its corner-edge
     """
     multi = np.flatnonzero(edges.uses >= 3)
     idx = concat_ranges(edges.use_start[multi], edges.uses[multi])
@@ -226,7 +252,8 @@ def good_neighbour_edges(mesh: PolygonMesh, edges: EdgeTable):
 
     Returns
     -------
-    edge : (G,) int64, the good edges; c1, c2 : (G,) int64, their two corner-edges (c1 < c2)
+    edge, c1, c2 : (G,) index dtype (``EdgeTable``), the good edges and their two
+        corner-edges (c1 < c2)
     """
     cf = mesh.corner_face
     # Two faces that share two 2-use edges: the partner repeats among a face's corners.
@@ -272,7 +299,7 @@ def _good_kernel(face_offsets, corner_edge, uses, use_start, use_corners, corner
     order, as (edge, c1, c2) with c1 < c2. A face's partners (the faces across its 2-use
     edges) are compared pairwise: O(C) for faces up to 64 corners, a sort beyond."""
     n_c = corner_edge.shape[0]
-    partner = np.empty(n_c, np.int64)
+    partner = np.empty(n_c, corner_edge.dtype)
     for c in range(n_c):
         partner[c] = -1
         e = corner_edge[c]
@@ -300,9 +327,9 @@ def _good_kernel(face_offsets, corner_edge, uses, use_start, use_corners, corner
                     repeated[idx[t]] = True
                     repeated[idx[t + 1]] = True
     n_e = uses.shape[0]
-    out_e = np.empty(n_e, np.int64)
-    out_1 = np.empty(n_e, np.int64)
-    out_2 = np.empty(n_e, np.int64)
+    out_e = np.empty(n_e, corner_edge.dtype)
+    out_1 = np.empty(n_e, corner_edge.dtype)
+    out_2 = np.empty(n_e, corner_edge.dtype)
     g = 0
     for e in range(n_e):
         if uses[e] != 2:

@@ -93,7 +93,7 @@ def _fans(
     windings disagree). Edges with more uses are split by class first (a small count).
     """
     n = corner_vertices.shape[0]
-    parent, rel, conflict = new_forest(n)
+    parent, rel, conflict = new_forest(n, use_corners)  # of the index dtype of the edge table
     n_faces = face_class.shape[0]
     # every face has three corners: corner c belongs to face c // 3 (loops written out
     # here, not helpers or array expressions: each costs compile time of its own)
@@ -114,7 +114,7 @@ def _fans(
     for e in range(use_start.shape[0] - 1):
         s, t = use_start[e], use_start[e + 1]
         for i in range(s, t):
-            c1 = use_corners[i]
+            c1 = np.int64(use_corners[i])  # (int64 like c2: one specialisation of union)
             if t - s == 2:  # the common case: the partner is the other use, if of one class
                 if i > s:
                     break
@@ -277,7 +277,7 @@ def _fan_kernel(
         fan_sum[r, 2] += s * unit[f, 2]
     normal = np.empty((n, 3))
     output = np.empty(n, np.int64)
-    number = np.empty(2 * n_fans, np.int64)  # output vertex of (fan, outward sign)
+    number = np.empty(2 * n_fans, root.dtype)  # output vertex of (fan, outward sign)
     for k in range(2 * n_fans):
         number[k] = -1
     n_output = 0

@@ -57,10 +57,12 @@ def union(parent, rel, conflict, a, b, flip):
 
 
 @njit(cache=True, nogil=True)
-def new_forest(n):
-    """parent (n,) int64 = arange(n), rel (n,) uint8 zeros, conflict (n,) bool zeros: filled
-    in one loop (np.arange and np.zeros each compile an implementation of their own)."""
-    parent = np.empty(n, np.int64)
+def new_forest(n, proto):
+    """parent (n,) = arange(n) of the dtype of ``proto`` (an array of the passes' index
+    dtype, ``app.normals.edges.index_dtype``), rel (n,) uint8 zeros, conflict (n,) bool
+    zeros: filled in one loop (np.arange and np.zeros each compile an implementation of
+    their own)."""
+    parent = np.empty(n, proto.dtype)
     rel = np.empty(n, np.uint8)
     conflict = np.empty(n, np.bool_)
     for x in range(n):
@@ -72,7 +74,7 @@ def new_forest(n):
 
 @njit(cache=True, nogil=True)
 def number_components(root, number):
-    """The component number of every node, written into ``number`` ((n,) int64; ``root``
+    """The component number of every node, written into ``number`` ((n,) integers; ``root``
     itself to number in place), and the number of components, numbered in node order: a
     component's root is its smallest node (``union`` keeps it so), so it comes first and
     takes the next number (in place too: a node's root, before it, is numbered already)."""
@@ -88,13 +90,14 @@ def number_components(root, number):
 
 
 @njit(cache=True, nogil=True)
-def components(n, a, b):
-    """(n,) int64 component number of every node of the graph with edges a[k] - b[k], and
-    the number of components, numbered as ``number_components`` does."""
-    parent, rel, conflict = new_forest(n)
+def components(n, a, b, proto):
+    """(n,) component number of every node of the graph with edges a[k] - b[k] ((K,) int64),
+    of the dtype of ``proto`` (as ``new_forest``), and the number of components, numbered
+    as ``number_components`` does."""
+    parent, rel, conflict = new_forest(n, proto)
     flip = np.int64(0)  # a variable of the callers' type: a literal 0 compiles one more specialisation of union
     for k in range(a.shape[0]):
-        union(parent, rel, conflict, a[k], b[k], flip)
+        union(parent, rel, conflict, np.int64(a[k]), np.int64(b[k]), flip)
     for x in range(n):  # flatten: every node points at its root
         _find(parent, rel, x)
     return number_components(parent, parent)

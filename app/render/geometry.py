@@ -276,9 +276,10 @@ def hidden_side(p: np.ndarray, vertex: np.ndarray, tri: np.ndarray) -> str | Non
         return None
     twin = np.empty_like(order)
     twin[order_reverse] = order  # the half-edge running back along each one
+    from app.normals.edges import index_dtype
     from app.normals.signed_union import components  # scipy's csgraph costs 16 MB to import
 
-    label, k = components(len(tri), np.arange(len(code)) // 3, twin // 3)
+    label, k = components(len(tri), np.arange(len(code)) // 3, twin // 3, np.empty(0, index_dtype(len(code))))
     q = p[tri]
     x, y, z = (q[..., axis].astype(np.float64) for axis in range(3))  # (T, 3) each
     # six times the signed volume of each triangle's tetrahedron with the origin
