@@ -124,7 +124,7 @@ def _edge_kernel(a, b, nxt, n_vertices, proto):
             count[min(x, y) + 1] += 1
     for v in range(n_vertices):
         count[v + 1] += count[v]
-    m = count[n_vertices]
+    m = np.int64(count[n_vertices])  # (an int64 shape: np.empty compiles per shape type)
     order = np.empty(m, dt)
     key = np.empty(m, dt)
     fill = count[:-1].copy()
@@ -336,7 +336,7 @@ def _good_kernel(face_offsets, corner_edge, uses, use_start, use_corners, corner
             continue
         s = use_start[e]
         u, w = use_corners[s], use_corners[s + 1]
-        c1, c2 = min(u, w), max(u, w)
+        c1, c2 = (u, w) if u < w else (w, u)  # (min and max of int32: two more compiles)
         if corner_face[c1] == corner_face[c2] or repeated[c1]:
             continue
         out_e[g], out_1[g], out_2[g] = e, c1, c2
