@@ -17,6 +17,7 @@ them), in one process, CPU time, interleaved, median of the repeats:
 from __future__ import annotations
 
 import json
+import os
 import statistics
 import subprocess
 import sys
@@ -126,7 +127,13 @@ def _timed_process(cmd: list[str]) -> tuple[float, float]:
 
 def _peer_calls(vertices, faces) -> dict:
     """name -> (prepare, timed): ``prepare()`` builds the peer's input outside the timed part,
-    ``timed(prepared)`` is the core call. Only the peers that import."""
+    ``timed(prepared)`` is the core call. Only the peers that import.
+
+    Their OpenMP runtime is told to sleep, not spin, between parallel regions
+    (OMP_WAIT_POLICY=PASSIVE unless set, before it loads): spinning worker threads left by a
+    peer's call count in the process's CPU time while the single-threaded engine runs next,
+    which put up to 0.7 s on the engine's 0.7 s at 1.3 M faces."""
+    os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
     peers = {}
     try:
         import igl
@@ -169,10 +176,39 @@ def _cpu_time(call, prepared) -> float:
     return time.process_time() - t0
 
 
+def numpy_hugepage_advice(on: bool) -> bool | None:
+    """Set numpy's madvise(MADV_HUGEPAGE) of large arrays (numpy's private switch, the
+    NUMPY_MADVISE_HUGEPAGE environment variable at run time); the previous setting, or None
+    where this numpy has no switch."""
+    try:
+        from numpy._core.multiarray import _set_madvise_hugepage
+    except ImportError:
+        try:
+            from numpy.core.multiarray import _set_madvise_hugepage
+        except ImportError:
+            return None
+    return bool(_set_madvise_hugepage(bool(on)))
+
+
 def peer_times(mesh, vertices, faces, rounds: int) -> dict:
     """CPU seconds (median over ``rounds``) of ``compute_normals(mesh)`` ("engine") and of each
     peer's core call, interleaved: every round runs each once, in an order rotating by round.
-    Returns name -> {cpu_seconds, ratio_to_engine, min_cpu_seconds, max_cpu_seconds, rounds}."""
+    Returns name -> {cpu_seconds, ratio_to_engine, min_cpu_seconds, max_cpu_seconds, rounds}.
+
+    numpy's huge-page advice is off meanwhile, so the engine's large numpy arrays come from
+    plain pages as the peers' C++ allocations do: with it on (and the kernel's transparent
+    huge pages on madvise, as here), memory the peers' calls had fragmented made the kernel
+    compact on the engine's allocations, and the engine's CPU time at 1.3 M faces ranged
+    0.66-1.42 s from run to run (0.69-0.70 s with it off)."""
+    previous = numpy_hugepage_advice(False)
+    try:
+        return _peer_times(mesh, vertices, faces, rounds)
+    finally:
+        if previous is not None:
+            numpy_hugepage_advice(previous)
+
+
+def _peer_times(mesh, vertices, faces, rounds: int) -> dict:
     from app.mesh import PolygonMesh
     from app.normals import compute_normals
 
