@@ -91,20 +91,6 @@ def add_parser(sub) -> None:
     p.set_defaults(run=run)
 
 
-def zero_area_faces(mesh) -> int:
-    """How many faces of ``mesh`` have zero area (every triangle of their fan)."""
-    from app.meshio.gltf import fan_triangles
-
-    sizes = np.diff(mesh.face_offsets)
-    tri = fan_triangles(mesh.face_offsets, np.arange(mesh.n_corners))
-    p = mesh.vertices[mesh.corner_vertices[tri]]
-    area = np.linalg.norm(np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]), axis=1)
-    face = np.repeat(np.arange(mesh.n_faces), np.maximum(sizes - 2, 0))
-    has_area = np.zeros(mesh.n_faces, dtype=bool)
-    has_area[face[area > 0]] = True
-    return int((~has_area).sum())
-
-
 def add_geometry_argument(p) -> None:
     """``--geometry``, shared by ``render`` and ``view``."""
     p.add_argument(
@@ -301,8 +287,11 @@ def run(args) -> int:
         print(f"phong-revisited: note: {material.texture.note}", file=sys.stderr)
     write_image(out, image)
     if args.aov == "beauty" and not (np.asarray(image)[..., 3] > 0).any():
+        from app.normals.face_normals import face_normals  # pass 1's degeneracy test (scale-safe)
+
         print(f"phong-revisited: note: {out}: the image is empty: no face of {args.mesh} covers a pixel "
-              f"({zero_area_faces(mesh)} of its {mesh.n_faces} faces have zero area)", file=sys.stderr)  # fmt: skip
+              f"({int(face_normals(mesh).degenerate.sum())} of its {mesh.n_faces} faces have zero area)",
+              file=sys.stderr)  # fmt: skip
     which = " (scanline)" if scanline else (" (curved geometry)" if geometry_kind == "curved" else "")
     shown = ""
     if material is not None:

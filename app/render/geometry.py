@@ -99,9 +99,13 @@ class ShadingGeometry:
     def hidden_side(self) -> str | None:
         """The side ("back" or "front") of the drawn triangles that no eye outside the bounding
         sphere can see, or None where both can be seen (:func:`hidden_side`)."""
+        return self._cached("hidden side", lambda: hidden_side(self._p, self._vertex, self._drawn_triangles()))
+
+    def _drawn_triangles(self) -> np.ndarray:
+        """(T, 3) corner ids of the triangles as the corners pipeline draws them (each quad
+        split by QUAD_TRIANGLES)."""
         q = self._quad_corners
-        tri = np.concatenate([self._tri, q[:, QUAD_TRIANGLES].reshape(-1, 3)]) if len(q) else self._tri
-        return self._cached("hidden side", lambda: hidden_side(self._p, self._vertex, tri))
+        return np.concatenate([self._tri, q[:, QUAD_TRIANGLES].reshape(-1, 3)]) if len(q) else self._tri
 
     @property
     def uv(self) -> dict | None:
