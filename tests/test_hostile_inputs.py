@@ -55,6 +55,7 @@ CORPUS = {
     "nan_vertex.obj": (b"v nan 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", ERROR),
     "inf_vertex.obj": (b"v 1e400 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", ERROR),
     "huge.obj": (b"v 0 0 0\nv 1e100 0 0\nv 0 1e100 0\nf 1 2 3\n", OK),
+    "huge300.obj": (b"v 0 0 0\nv 1e300 0 0\nv 0 1e300 0\nf 1 2 3\n", OK),
     "tiny.obj": (b"v 0 0 0\nv 1e-150 0 0\nv 0 1e-150 0\nf 1 2 3\n", OK),
     "far_away.obj": (b"v 4512345.678912 0 0\nv 4512346.678912 0 0\nv 4512345.678912 1 0\nf 1 2 3\n", OK),
     "index_out_of_range.obj": ((TRI + "f 1 2 9\n").encode(), ERROR),

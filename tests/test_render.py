@@ -294,7 +294,7 @@ def test_bench_render_reports_each_mode_and_paired_ratios(tmp_path):
         assert row["ms"]["linear"] > 0 and row["ms"]["quadratic"] > 0 and row["ratio_quadratic_to_linear"] > 0
 
 
-@pytest.mark.parametrize(("scale", "offset"), [(1e100, 0.0), (1e-100, 0.0), (1e-3, 4.5e6), (1.0, -3.1e7)])
+@pytest.mark.parametrize(("scale", "offset"), [(1e100, 0.0), (1e300, 0.0), (1e-100, 0.0), (1e-3, 4.5e6), (1.0, -3.1e7)])
 def test_the_image_does_not_depend_on_the_units_or_the_place_of_the_mesh(renderer, scale, offset):
     """A mesh measured in 1e100 units, or a small part at UTM coordinates (where float32
     keeps about half a metre), renders as the unit mesh does: the GPU sees object space

@@ -170,6 +170,7 @@ def bounding_sphere(points: np.ndarray) -> tuple[np.ndarray, float]:
 
 def look_at(eye, target, up) -> np.ndarray:
     f = np.asarray(target, float) - eye
+    f /= np.abs(f).max()  # first to the largest component: the norm of a 1e300-long f would overflow
     f /= np.linalg.norm(f)
     s = np.cross(f, up)
     s /= np.linalg.norm(s)
