@@ -63,29 +63,55 @@ def test_unpremultiply8_divides_by_coverage_and_flips_rows():
 
 @pytest.mark.parametrize("samples", [1, 4])
 def test_only_the_bounding_spheres_pixels_are_drawn_and_the_rest_is_background(renderer, samples):
-    """render_beauty8 clears, draws, resolves and reads only ``screen_rect``'s pixels: the
-    image is the whole frame's, whatever the target held before (another view's frame)."""
+    """render_beauty8 clears, draws, resolves and reads only ``screen_rect``'s pixels, in a
+    window target with the viewport moved: the image is the one a fresh renderer makes,
+    whatever the target held before (another view's frame), the background beyond the rect,
+    and within it the whole frame's image up to the rasterizer's rounding of the moved
+    viewport (a level of shading; a sample on an edge falling the other way)."""
+    from app.render.renderer import Renderer
+
     mesh = load_mesh(REAL_MESHES / "spot.obj")
     r = compute_normals(mesh)
     g = shading_geometry(mesh, r.corner_normal, r.face_sign)
     scene = renderer.scene(g)
+    fresh = Renderer()
+    fresh_scene = fresh.scene(g)
     size = (300, 200)
     try:
-        for view, zoom, projection in [((30, 20), 1.0, "perspective"), ((200, -60), 2.5, "perspective"),
-                                       ((10, 80), 1.5, "orthographic")]:  # fmt: skip
+        for view, zoom, projection, aim in [((30, 20), 1.0, "perspective", (0, 0, 0)),
+                                            ((200, -60), 2.5, "perspective", (0, 0, 0)),
+                                            ((10, 80), 1.5, "orthographic", (0, 0, 0)),
+                                            ((30, 20), 0.7, "perspective", (0.35, -0.25, 0.0))]:  # fmt: skip
             for background in [(0.0, 0.0, 0.0, 0.0), (1.0, 0.3, 0.0, 0.4)]:
                 rig = Rig(background=background)
                 other = orbit(g.centre, g.radius, 100, 10, size[0] / size[1], zoom=3.0)
                 renderer.render_beauty8(scene, other, "quadratic", size, rig, samples=samples)  # leaves its pixels
-                camera = orbit(g.centre, g.radius, *view, size[0] / size[1], zoom=zoom, projection=projection)
+                camera = orbit(g.centre + np.array(aim) * g.radius, g.radius, *view, size[0] / size[1], zoom=zoom,
+                               projection=projection)  # fmt: skip
                 rect = screen_rect(g.object_camera(camera), size)
-                if view == (30, 20):  # framed: the sphere leaves the frame's sides out
+                if aim != (0, 0, 0):  # off the centre: neither centred nor symmetric
+                    assert rect[0] > 0 and rect[3] < 200 and (rect[1], rect[0]) != (200 - rect[3], 300 - rect[2])
+                if view == (30, 20) and zoom == 1.0:  # framed: the sphere leaves the frame's sides out
                     assert (rect[2] - rect[0]) * (rect[3] - rect[1]) < 0.8 * 300 * 200
                 got = renderer.render_beauty8(scene, camera, "quadratic", size, rig, samples=samples)
+                np.testing.assert_array_equal(got, fresh.render_beauty8(fresh_scene, camera, "quadratic", size, rig,
+                                                                        samples=samples))  # fmt: skip
                 full = renderer.render_to(scene, camera, "quadratic", size, rig, samples, aovs=("beauty",),
                                           formats=("f1",))  # fmt: skip
                 raw = np.empty((200, 300, 4), dtype=np.uint8)
                 full.read_into(raw, components=4, attachment=0, dtype="f1")
-                np.testing.assert_array_equal(got, unpremultiply8(raw, background))
+                want = unpremultiply8(raw, background)
+                x0, y0, x1, y1 = rect
+                beyond = np.ones((200, 300), dtype=bool)
+                beyond[200 - y1 : 200 - y0, x0:x1] = False
+                np.testing.assert_array_equal(got[beyond], want[beyond])
+                diff = np.abs(got.astype(int) - want.astype(int)).max(axis=2)
+                covered = want[..., 3] > 0
+                assert covered.sum() > 2000 and (diff > 0).mean() < 0.01
+                # more than a level: only where an edge sample fell the other way, a few pixels
+                assert (diff > 1).sum() <= max(3, covered.sum() // 1000)
+                if samples == 1:  # no partial coverage: a flipped sample adds or removes a pixel
+                    assert ((got[..., 3] > 0) != covered).sum() <= 3
     finally:
         scene.release()
+        fresh_scene.release()

@@ -18,6 +18,7 @@ from app.render.camera import Camera, gl_bytes
 from app.render.context import blit_framebuffer
 from app.render.geometry import CONVEX, GENERAL, QUAD_TRIANGLES, TRAPEZOID, ShadingGeometry
 from app.render.lights import Rig
+from app.render.pixels8 import background8, compose8, straighten8, unpremultiply8  # noqa: F401 (re-exported)
 from app.render.shaders import program, set_uniforms
 
 PIPELINES = ("phong", "corners", "plain")
@@ -31,6 +32,12 @@ CURVED_MODES = ("quadratic", "pn")  # the modes whose field has the edges' b
 #: Degrees: in the corners pipeline a triangle whose curved field provably stays this close to
 #: its linear field is drawn linear (the paper's footnote 9; ShadingGeometry.corner_arrays).
 LINEAR_BELOW = 0.1
+#: A window target's sides (``Renderer.window_target``) are rounded up to this many pixels,
+#: llvmpipe's tile, and the renderer keeps the last WINDOW_TARGETS of them.
+WINDOW_STEP = 64
+WINDOW_TARGETS = 2
+#: A window's lower left corner is a multiple of this many pixels (``window_rect``).
+WINDOW_ALIGN = 4
 #: The pipeline draw and render use unless told (chosen by `bench render`; README, Performance).
 DEFAULT_PIPELINE = "corners"
 OCCLUDED = ("field", "linear")  # what a curved mode shows where its field faces away (shaders/phong.frag)
@@ -213,6 +220,7 @@ class Renderer:
         self.ctx = ctx
         self._programs = {}
         self._targets = {}
+        self._windows = {}  # window targets (render_to's rect), oldest first: WINDOW_TARGETS at most
 
     def program(self, primitive: str, mode: str, aovs: tuple[str, ...] = AOVS, extra: dict | None = None):
         """The program drawing ``primitive`` ("tri", "pair", "quad" or "plain") in ``mode``,
@@ -446,6 +454,34 @@ class Renderer:
                 raise PhongError(f"cannot make a {w}x{h} framebuffer with {samples} samples: {exc}") from None
         return self._targets[key]
 
+    def window_target(self, rect, size, samples, tag="", aovs=AOVS, formats=None):
+        """``target``'s triple for drawing only ``rect`` (x0, y0, x1, y1) of a ``size`` frame:
+        framebuffers the rect's size rounded up to WINDOW_STEP pixels (so that nearby views
+        share one), the last WINDOW_TARGETS of them kept. A clear costs what the target
+        holds, not what the draw covers (llvmpipe clears whole framebuffers tile by tile;
+        a scissored clear is a quad drawn over every sample), so a target cut to the rect
+        is what keeps a 4x MSAA frame's clear, resolve and bins to the mesh's pixels."""
+        import moderngl
+
+        x0, y0, x1, y1 = rect
+        w, h = size
+        tw = min(-(-(x1 - x0) // WINDOW_STEP) * WINDOW_STEP, w)
+        th = min(-(-(y1 - y0) // WINDOW_STEP) * WINDOW_STEP, h)
+        formats = tuple(formats or (AOV_FORMATS[a] for a in aovs))
+        key = ((tw, th), samples, tag, aovs, formats)
+        if key in self._windows:
+            self._windows[key] = self._windows.pop(key)  # the most recent last
+        else:
+            self.check_target(tuple(size), samples, aovs)  # the frame's limits, not the window's
+            try:
+                made = self._new_target((tw, th), samples, formats)
+            except moderngl.Error as exc:
+                raise PhongError(f"cannot make a {tw}x{th} framebuffer with {samples} samples: {exc}") from None
+            self._windows[key] = made
+            while len(self._windows) > WINDOW_TARGETS:
+                release_target(self._windows.pop(next(iter(self._windows))))
+        return self._windows[key]
+
     def _new_target(self, size, samples, formats):
         ctx = self.ctx
         textures = [ctx.texture(size, 4, dtype=f) for f in formats]
@@ -481,10 +517,14 @@ class Renderer:
         rig = rig or Rig()
         aovs = check_aovs(aovs)
         self.check_geometry(geometry, mode)
+        rect = window_rect(scene.geometry, camera, size) if geometry == "flat" else None
         resolve = self.render_to(
-            scene, camera, mode, size, rig, samples, pipeline, aovs=aovs, geometry=geometry, material=material
-        )
-        return self._read(resolve, size, rig, scene.geometry, aovs)
+            scene, camera, mode, size, rig, samples, pipeline, aovs=aovs, geometry=geometry, material=material,
+            rect=rect,
+        )  # fmt: skip
+        x0, y0, x1, y1 = rect or (0, 0, *size)
+        region = self._read(resolve, (x1 - x0, y1 - y0), rig, scene.geometry, aovs)
+        return region if rect is None else embed_frame(region, rect, size, rig)
 
     def render_beauty8(
         self,
@@ -500,11 +540,12 @@ class Renderer:
         """The beauty image as a PNG holds it: (H, W, 4) uint8, sRGB-encoded colour with
         straight alpha over the background, top row first.
 
-        Drawn into an RGBA8 target (what an 8-bit file keeps; ``render`` keeps half floats),
-        only within the pixels the bounding sphere can cover (``screen_rect``), resolved on
-        the GPU, read back and un-premultiplied and composited in 8 bits (``straighten8``),
-        the rest of the frame the background, so the read-back allocates about two bytes
-        per pixel per channel, not the float path's dozens.
+        Drawn into an RGBA8 window target (what an 8-bit file keeps; ``render`` keeps half
+        floats) of the pixels the bounding sphere can cover (``window_rect``), resolved on
+        the GPU, read back and placed in the frame, un-premultiplied and composited in 8
+        bits, in one compiled pass (``compose8``), the rest of the frame the background, so
+        the read-back allocates about two bytes per pixel per channel, not the float path's
+        dozens.
         Against ``render``'s beauty rounded to 8 bits: within a level where the mesh covers
         a pixel (that path rounds to half floats first: a few per cent of values, those
         near a half level, round the other way). On an edge pixel of coverage a: each
@@ -518,18 +559,16 @@ class Renderer:
         # Only the pixels the bounding sphere can cover are cleared, drawn, resolved, read
         # and un-premultiplied (a sphere framed in 16:9 leaves 44% of the frame out); the
         # rest is the background. The curved geometry's patches may bulge past the sphere.
-        rect = screen_rect(scene.geometry.object_camera(camera), size) if geometry == "flat" else None
+        rect = window_rect(scene.geometry, camera, size) if geometry == "flat" else None
         resolve = self.render_to(
             scene, camera, mode, size, rig, samples, pipeline, aovs=("beauty",), formats=("f1",), geometry=geometry,
             rect=rect,
         )  # fmt: skip
         x0, y0, x1, y1 = rect or (0, 0, w, h)
         region = np.empty((y1 - y0, x1 - x0, 4), dtype=np.uint8)
-        resolve.read_into(region, viewport=(x0, y0, x1 - x0, y1 - y0), components=4, attachment=0, dtype="f1")
-        straighten8(region, rig.background)
+        resolve.read_into(region, viewport=(0, 0, x1 - x0, y1 - y0), components=4, attachment=0, dtype="f1")
         out = np.empty((h, w, 4), dtype=np.uint8)
-        out.view(np.uint32).fill(background8(rig.background).view(np.uint32)[0])  # a memset, not a broadcast
-        out[h - y1 : h - y0, x0:x1] = region[::-1]  # top row first
+        compose8(region, out, x0, h - y1, background8(rig.background), np.asarray(rig.background, np.float32))
         return out
 
     def render_to(
@@ -553,16 +592,23 @@ class Renderer:
         single-sample framebuffer with one attachment per AOV in ``aovs`` (beauty
         premultiplied by coverage; normal; position), in that order.
         ``overlay(camera)``, if given, draws more (the viewer's lines) before the resolve.
-        ``rect`` (x0, y0, x1, y1), window pixels with y up: clear, draw and resolve only
-        those (``screen_rect``); the target's other pixels keep what they held."""
-        draw, resolve, pairs = self.target(tuple(size), samples, tag, aovs, formats)
-        draw.use()
-        if rect is not None:
-            x0, y0, x1, y1 = rect
-            draw.scissor = (x0, y0, x1 - x0, y1 - y0)
-            draw.clear(0.0, 0.0, 0.0, 0.0, depth=1.0, viewport=draw.scissor)
+        ``rect`` (x0, y0, x1, y1), window pixels with y up (``screen_rect``): draw only those,
+        into a window target (``window_target``) with the viewport moved by (-x0, -y0), so
+        the frame's pixel (x, y) is the returned framebuffer's (x - x0, y - y0) and the rect
+        its pixels from (0, 0) to (x1 - x0, y1 - y0); its others hold nothing defined."""
+        w, h = size
+        if rect is None:
+            draw, resolve, pairs = self.target(tuple(size), samples, tag, aovs, formats)
         else:
-            draw.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
+            draw, resolve, pairs = self.window_target(rect, size, samples, tag, aovs, formats)
+        draw.use()
+        draw.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
+        if rect is not None:
+            x0, y0 = rect[:2]
+            # The same window coordinates less (x0, y0): the rasterizer snaps each vertex to
+            # the same sub-pixel grid up to float32's rounding of the offset viewport
+            # transform (a sample on an edge may fall the other way; tests/test_beauty8.py).
+            self.ctx.viewport = (-x0, -y0, w, h)
         if overlay is not None:
             # Overlay lines lie on the surface, so their depth equals its depth up to how
             # each rasterizes: push the surface back by its own depth slope plus a few units
@@ -573,14 +619,12 @@ class Renderer:
             self.draw(scene, camera, mode, rig, pipeline, aovs, geometry=geometry, material=material)
         finally:
             self.ctx.polygon_offset = (0.0, 0.0)
-            if rect is not None:
-                draw.scissor = None  # the blit too would keep to it
         if overlay is not None:
             overlay(camera)
         blit = blit_framebuffer(self.ctx) if rect is not None else None
         for dst, src in pairs:
-            if blit is not None:
-                blit(dst, src, rect)
+            if blit is not None:  # only the rect's pixels of the window
+                blit(dst, src, (0, 0, rect[2] - rect[0], rect[3] - rect[1]))
             else:
                 self.ctx.copy_framebuffer(dst, src)
         return resolve
@@ -589,7 +633,7 @@ class Renderer:
         w, h = size
         images = {}
         for i, name in enumerate(aovs):
-            data = fbo.read(components=4, attachment=i, dtype="f4")
+            data = fbo.read(viewport=(0, 0, w, h), components=4, attachment=i, dtype="f4")
             images[name] = np.frombuffer(data, dtype=np.float32).reshape(h, w, 4)[::-1]
         coverage = images[aovs[0]][..., 3].copy()  # every output carries it in its alpha
         covered = coverage > 0
@@ -611,6 +655,18 @@ class Renderer:
             with np.errstate(over="ignore"):  # beyond float32 (a mesh in 1e100 units): inf, as float32 says
                 frame.position = world.astype(np.float32)
         return frame
+
+
+def window_rect(geometry: ShadingGeometry, camera: Camera, size: tuple[int, int]) -> tuple[int, int, int, int] | None:
+    """``screen_rect`` of the geometry's bounding sphere with its lower left corner moved
+    down to a multiple of WINDOW_ALIGN pixels: a window target's 2x2 pixel quads, whose
+    differences give the shaders' derivatives (a texture's or an environment map's level of
+    detail), then fall on the whole frame's."""
+    rect = screen_rect(geometry.object_camera(camera), size)
+    if rect is None:
+        return None
+    x0, y0, x1, y1 = rect
+    return x0 - x0 % WINDOW_ALIGN, y0 - y0 % WINDOW_ALIGN, x1, y1
 
 
 def screen_rect(camera: Camera, size: tuple[int, int], radius: float = 1.001) -> tuple[int, int, int, int] | None:
@@ -643,43 +699,47 @@ def screen_rect(camera: Camera, size: tuple[int, int], radius: float = 1.001) ->
     return x0, y0, x1, y1
 
 
-def background8(background) -> np.ndarray:
-    """(4,) uint8: what an 8-bit image holds where no mesh is: the background rounded to
-    nearest where it has any alpha, transparent black otherwise (``unpremultiply8``)."""
-    bg = np.asarray(background, dtype=np.float32)
-    if bg[3] > 0:
-        return np.rint(np.clip(bg, 0, 1) * 255).astype(np.uint8)
-    return np.zeros(4, dtype=np.uint8)
+def embed_frame(region: Frame, rect: tuple[int, int, int, int], size: tuple[int, int], rig: Rig) -> Frame:
+    """The whole ``size`` frame of which ``region`` is the ``rect`` (x0, y0, x1, y1; window
+    pixels, y up): outside it nothing is covered, so the beauty is the background as
+    ``_read`` composites it where the coverage is 0, the normal and position 0."""
+    w, h = size
+    x0, y0, x1, y1 = rect
+    rows, cols = slice(h - y1, h - y0), slice(x0, x1)  # top row first
+    coverage = np.zeros((h, w), dtype=np.float32)
+    coverage[rows, cols] = region.coverage
+    frame = Frame(None, None, None, coverage)
+    if region.beauty is not None:
+        bg = np.asarray(rig.background, dtype=np.float32)
+        empty = np.zeros(4, dtype=np.float32)
+        empty[3] = bg[3]
+        if bg[3] > 0:
+            empty[:3] = bg[:3] * bg[3] / bg[3]  # _read's arithmetic at coverage 0
+        frame.beauty = np.empty((h, w, 4), dtype=np.float32)
+        frame.beauty[...] = empty
+        frame.beauty[rows, cols] = region.beauty
+    for name in ("normal", "position"):
+        part = getattr(region, name)
+        if part is not None:
+            whole = np.zeros((h, w, 3), dtype=np.float32)
+            whole[rows, cols] = part
+            setattr(frame, name, whole)
+    return frame
 
 
-def straighten8(pixels: np.ndarray, background=(0.0, 0.0, 0.0, 0.0)) -> None:
-    """In place, on (..., 4) C-contiguous uint8 pixels with colour premultiplied by coverage:
-    straight colour composited over ``background`` (straight RGBA in [0, 1]), each value
-    rounded to nearest. Only the pixels that need it are touched: a covered pixel (alpha
-    255) is already straight, an empty one (alpha 0) is transparent black or the
-    background, and only the edge pixels between (a few per cent of a frame) are divided,
-    in float32."""
-    flat = pixels.reshape(-1, 4)
-    alpha = flat[:, 3]
-    bg = np.asarray(background, dtype=np.float32)
-    edge = np.flatnonzero((alpha - np.uint8(1)) < np.uint8(254))  # 1..254: 0 and 255 wrap past it
-    px = flat[edge].astype(np.float32) * (1 / 255)  # premultiplied colour, coverage
-    cover = px[:, 3:]
-    behind = bg[3] * (1 - cover)  # how much of the background shows
-    a = cover + behind
-    rgb = (px[:, :3] + bg[:3] * behind) / a
-    flat[edge] = np.rint(np.clip(np.concatenate([rgb, a], axis=1), 0, 1) * 255).astype(np.uint8)
-    if bg[3] > 0:
-        flat[alpha == 0] = background8(bg)
-
-
-def unpremultiply8(raw: np.ndarray, background=(0.0, 0.0, 0.0, 0.0)) -> np.ndarray:
-    """(H, W, 4) uint8 straight-alpha image, top row first, from ``raw``: (H, W, 4) uint8
-    colour premultiplied by coverage as GL reads it back (bottom row first), composited over
-    ``background`` (straight RGBA in [0, 1]), each value rounded to nearest (``straighten8``)."""
-    out = raw[::-1].copy()  # top row first; the one image-sized allocation
-    straighten8(out, background)
-    return out
+def release_target(target) -> None:
+    """Release a ``_new_target`` triple's framebuffers and their attachments."""
+    draw, resolve, pairs = target
+    fbos = {id(f): f for f in (draw, resolve, *(f for pair in pairs for f in pair))}
+    attachments = {}
+    for f in fbos.values():
+        for a in (*f.color_attachments, f.depth_attachment):
+            if a is not None:
+                attachments[id(a)] = a
+    for f in fbos.values():
+        f.release()
+    for a in attachments.values():
+        a.release()
 
 
 def sees_from_outside(camera: Camera) -> bool:
