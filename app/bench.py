@@ -11,6 +11,7 @@ them), in one process, CPU time, interleaved, median of the repeats:
 * pymeshlab: ``meshing_re_orient_faces_coherently`` then ``compute_normal_per_vertex`` on a
   MeshSet holding the mesh (built, like the engine's PolygonMesh, outside the timed part).
 
+``bench scaling`` (app/bench_scaling.py): the engine's time per face across sizes;
 ``bench render`` (app/render/bench.py), ``bench scanline`` (app/scanline/bench.py).
 """
 
@@ -61,8 +62,10 @@ def add_parser(sub) -> None:
     )
     n.add_argument("--json", action="store_true", help="print JSON instead of a table")
     n.set_defaults(run=_run_bench_normals)
+    from app import bench_scaling
     from app.render import bench as render_bench
 
+    bench_scaling.add_parser(bsub)
     render_bench.add_parser(bsub)
     from app.scanline import bench as scanline_bench
 

@@ -18,6 +18,11 @@ SMOOTH_UNSPECIFIED = -1
 SMOOTH_OFF = 0
 
 
+#: The empty index array ``corner_face_or_empty`` and ``corner_next_or_empty`` give.
+_NO_INDEX = np.zeros(0, dtype=np.int64)
+_NO_INDEX.flags.writeable = False
+
+
 @dataclass(eq=False)
 class PolygonMesh:
     """A polygon soup with per-face attributes that restrict smoothing.
@@ -121,6 +126,30 @@ class PolygonMesh:
     def corner_face(self) -> np.ndarray:
         """(C,) int64: the face each corner belongs to."""
         return np.repeat(np.arange(self.n_faces, dtype=np.int64), self.face_sizes)
+
+    @cached_property
+    def uniform_face_size(self) -> int:
+        """k where every face has k >= 3 corners (a triangle or quad mesh: corner c is then
+        corner c % k of face c // k, which the passes compute instead of gathering
+        ``corner_face`` at random), else 0."""
+        if not self.n_faces:
+            return 0
+        k = self.n_corners // self.n_faces
+        if k < 3 or k * self.n_faces != self.n_corners:
+            return 0
+        return k if bool(np.all(self.face_sizes == k)) else 0
+
+    @property
+    def corner_face_or_empty(self) -> np.ndarray:
+        """``corner_face``, or an empty array where ``uniform_face_size`` makes it arithmetic
+        (the passes' kernels then never read it, and a triangle mesh of 5 M faces never
+        builds its 126 MB)."""
+        return self.corner_face if not self.uniform_face_size else _NO_INDEX
+
+    @property
+    def corner_next_or_empty(self) -> np.ndarray:
+        """``corner_next``, or an empty array where ``uniform_face_size`` makes it arithmetic."""
+        return self.corner_next if not self.uniform_face_size else _NO_INDEX
 
     @cached_property
     def corner_next(self) -> np.ndarray:

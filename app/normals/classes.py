@@ -23,7 +23,7 @@ from numba import njit
 from app.mesh import PolygonMesh
 from app.normals.edges import EdgeTable
 from app.normals.face_normals import FaceNormals
-from app.normals.signed_union import _find, new_forest, number_components, union
+from app.normals.signed_union import _find, face_of, new_forest, number_components, union
 
 #: Below this fraction of the bounding box volume a closed class's signed volume is taken
 #: as zero (a flat closed surface, e.g. two coincident sheets) and the majority rule decides.
@@ -71,7 +71,7 @@ def equivalence_classes(
         np.int64(mesh.n_faces),
         np.ascontiguousarray(c1, dtype=edges.use_corners.dtype),
         np.ascontiguousarray(c2, dtype=edges.use_corners.dtype),
-        mesh.corner_face,
+        mesh.corner_face_or_empty,
         edges.corner_forward,
         fn.volume_term,
         fn.area,
@@ -79,22 +79,26 @@ def equivalence_classes(
         edges.use_start,
         edges.use_corners,
         np.float64(vol_eps),
+        np.int64(mesh.uniform_face_size),
     )
     return Classes(face_class, face_sign, orientable, closed, first_face)
 
 
 @njit(cache=True, nogil=True)
 def _classes_kernel(
-    n_faces, c1, c2, corner_face, corner_forward, volume_term, area, uses, use_start, use_corners, vol_eps
+    n_faces, c1, c2, corner_face, corner_forward, volume_term, area, uses, use_start, use_corners, vol_eps, face_size
 ):
     """Pass 2 in one compiled function: the union-find with parity over the good edges, the
     classes numbered by their first face, each class's signed volume and area-weighted
-    winding (summed in face order), which classes are closed, and the face signs."""
+    winding (summed in face order), which classes are closed, and the face signs. Where
+    every face has ``face_size`` corners (> 0) a corner's face is c // face_size, not a
+    gather."""
     parent, rel, conflict = new_forest(n_faces, c1)  # of the index dtype of c1
     for i in range(c1.shape[0]):
         # two good neighbours are consistent when they traverse their edge in opposite directions
         flip = 1 if corner_forward[c1[i]] == corner_forward[c2[i]] else 0
-        union(parent, rel, conflict, corner_face[c1[i]], corner_face[c2[i]], flip)
+        fa, fb = face_of(c1[i], face_size, corner_face), face_of(c2[i], face_size, corner_face)
+        union(parent, rel, conflict, fa, fb, flip)
     for x in range(n_faces):  # flatten: every face points at its root, with its parity
         _find(parent, rel, x)
     # classes numbered in place of the roots (number_components' one specialisation, the
@@ -127,23 +131,25 @@ def _classes_kernel(
         open_[k] = False
     for e in range(uses.shape[0]):
         s, t = use_start[e], use_start[e + 1]
+        u = use_corners[s]
         if t - s == 1:  # a boundary
-            open_[number[corner_face[use_corners[s]]]] = True
+            open_[number[face_of(u, face_size, corner_face)]] = True
         elif t - s == 2:
-            k1 = number[corner_face[use_corners[s]]]
-            k2 = number[corner_face[use_corners[s + 1]]]
+            w = use_corners[s + 1]
+            k1 = number[face_of(u, face_size, corner_face)]
+            k2 = number[face_of(w, face_size, corner_face)]
             if k1 != k2:
                 open_[k1] = True
                 open_[k2] = True
         else:  # three or more uses: count each class's uses on the edge
             for i in range(s, t):
-                k = number[corner_face[use_corners[i]]]
+                ki = number[face_of(use_corners[i], face_size, corner_face)]
                 same = 0
                 for j in range(s, t):
-                    if number[corner_face[use_corners[j]]] == k:
+                    if number[face_of(use_corners[j], face_size, corner_face)] == ki:
                         same += 1
                 if same != 2:
-                    open_[k] = True
+                    open_[ki] = True
     closed = np.empty(n_classes, np.bool_)  # ~open_, written out (an array expression
     class_sign = np.empty(n_classes)  # is a compile of its own)
     for k in range(n_classes):

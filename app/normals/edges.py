@@ -13,6 +13,7 @@ import numpy as np
 from numba import njit
 
 from app.mesh import PolygonMesh
+from app.normals.signed_union import face_of, next_of
 
 
 @dataclass
@@ -59,11 +60,18 @@ def index_dtype(*counts: int) -> type:
 def edge_table(mesh: PolygonMesh) -> EdgeTable:
     """Group the corner-edges of a mesh by their unordered vertex pair, in O(C)."""
     dtype = index_dtype(mesh.n_corners, mesh.n_vertices, mesh.n_faces)
-    return corner_edge_table(mesh.corner_vertices, None, mesh.n_vertices, mesh.corner_next, dtype)
+    return corner_edge_table(
+        mesh.corner_vertices, None, mesh.n_vertices, mesh.corner_next_or_empty, dtype, mesh.uniform_face_size
+    )
 
 
 def corner_edge_table(
-    a: np.ndarray, b: np.ndarray | None, n_vertices: int, nxt: np.ndarray | None = None, dtype: type | None = None
+    a: np.ndarray,
+    b: np.ndarray | None,
+    n_vertices: int,
+    nxt: np.ndarray | None = None,
+    dtype: type | None = None,
+    face_size: int = 0,
 ) -> EdgeTable:
     """Group corner-edges a[c] -> b[c] ((C,) int64 vertex ids below ``n_vertices``) by their
     unordered vertex pair: a mesh's, or those of any list of polygons (the renderer's
@@ -75,7 +83,8 @@ def corner_edge_table(
 
     With ``nxt`` ((C,) int64) instead of ``b``, b is ``a[nxt]``, read in the kernel: a mesh's
     corner-edges end at the next corner's vertex, and the gathered (C,) array was 126 MB
-    of fresh pages per call at 5 M faces.
+    of fresh pages per call at 5 M faces. Where every face has ``face_size`` corners (> 0)
+    the next corner is arithmetic and ``nxt`` may be empty.
 
     The table's arrays are of ``dtype`` (default: ``index_dtype`` of the corner-edges and
     vertices).
@@ -85,12 +94,12 @@ def corner_edge_table(
     a = np.ascontiguousarray(a, dtype=np.int64)
     if b is None:
         b = np.zeros(0, np.int64)
-        nxt = np.ascontiguousarray(nxt, dtype=np.int64)
+        nxt = np.ascontiguousarray(nxt if nxt is not None else np.zeros(0), dtype=np.int64)
     else:
         b = np.ascontiguousarray(b, dtype=np.int64)
         nxt = np.zeros(0, np.int64)
     corner_edge, forward, order, use_start, uses, edge_vertices = _edge_kernel(
-        a, b, nxt, np.int64(n_vertices), np.empty(0, dtype)
+        a, b, nxt, np.int64(n_vertices), np.empty(0, dtype), np.int64(face_size)
     )
     return EdgeTable(
         corner_edge=corner_edge,
@@ -103,11 +112,11 @@ def corner_edge_table(
 
 
 @njit(cache=True, nogil=True)
-def _edge_kernel(a, b, nxt, n_vertices, proto):
+def _edge_kernel(a, b, nxt, n_vertices, proto, face_size):
     """The counting sort of ``corner_edge_table``. Each bucket keeps the higher vertex of its
     corner-edges beside them (``key``), so the sort inside a bucket and the numbering of the
     edges read one contiguous array instead of gathering a[c], b[c] again at random.
-    Corner-edge c ends at ``b[c]``, or at ``a[nxt[c]]`` where ``b`` is empty. The results
+    Corner-edge c ends at ``b[c]``, or at ``a[next_of(c)]`` where ``b`` is empty. The results
     are views of arrays sized by the corner-edges (never-touched pages cost nothing), of
     the dtype of ``proto`` (an empty array)."""
     n = a.shape[0]
@@ -118,7 +127,7 @@ def _edge_kernel(a, b, nxt, n_vertices, proto):
         count[v] = 0
     forward = np.empty(n, np.bool_)
     for c in range(n):
-        x, y = a[c], a[nxt[c]] if gather else b[c]
+        x, y = a[c], a[next_of(c, face_size, nxt)] if gather else b[c]
         forward[c] = x < y
         if x != y:
             count[min(x, y) + 1] += 1
@@ -129,7 +138,7 @@ def _edge_kernel(a, b, nxt, n_vertices, proto):
     key = np.empty(m, dt)
     fill = count[:-1].copy()
     for c in range(n):
-        x, y = a[c], a[nxt[c]] if gather else b[c]
+        x, y = a[c], a[next_of(c, face_size, nxt)] if gather else b[c]
         if x != y:
             lo = min(x, y)
             i = fill[lo]
@@ -255,11 +264,11 @@ def good_neighbour_edges(mesh: PolygonMesh, edges: EdgeTable):
     edge, c1, c2 : (G,) index dtype (``EdgeTable``), the good edges and their two
         corner-edges (c1 < c2)
     """
-    cf = mesh.corner_face
     # Two faces that share two 2-use edges: the partner repeats among a face's corners.
     edge, c1, c2 = _good_kernel(
-        mesh.face_offsets, edges.corner_edge, edges.uses, edges.use_start, edges.use_corners, cf
-    )
+        mesh.face_offsets, edges.corner_edge, edges.uses, edges.use_start, edges.use_corners,
+        mesh.corner_face_or_empty, np.int64(mesh.uniform_face_size),
+    )  # fmt: skip
 
     # Two faces that share a 2-use edge and an edge with three or more uses: rare (both
     # faces touch a non-manifold edge), so only those candidates are checked, by lookup.
@@ -267,6 +276,7 @@ def good_neighbour_edges(mesh: PolygonMesh, edges: EdgeTable):
         return edge, c1, c2
     use_edge, use_corner = multi_use_edges(edges)
     if len(use_edge):
+        cf = mesh.corner_face
         f1, f2 = cf[c1], cf[c2]
         shares_other = np.zeros(len(edge), dtype=bool)
         use_face = cf[use_corner]
@@ -294,10 +304,12 @@ def good_neighbour_edges(mesh: PolygonMesh, edges: EdgeTable):
 
 
 @njit(cache=True, nogil=True)
-def _good_kernel(face_offsets, corner_edge, uses, use_start, use_corners, corner_face):
+def _good_kernel(face_offsets, corner_edge, uses, use_start, use_corners, corner_face, face_size):
     """The 2-use edges between two different faces that share no other 2-use edge, in edge
     order, as (edge, c1, c2) with c1 < c2. A face's partners (the faces across its 2-use
-    edges) are compared pairwise: O(C) for faces up to 64 corners, a sort beyond."""
+    edges) are compared pairwise: O(C) for faces up to 64 corners, a sort beyond. Where
+    every face has ``face_size`` corners (> 0) a corner's face is c // face_size, not a
+    gather."""
     n_c = corner_edge.shape[0]
     partner = np.empty(n_c, corner_edge.dtype)
     for c in range(n_c):
@@ -306,7 +318,7 @@ def _good_kernel(face_offsets, corner_edge, uses, use_start, use_corners, corner
         if e >= 0 and uses[e] == 2:
             s = use_start[e]
             other = use_corners[s + 1] if use_corners[s] == c else use_corners[s]
-            partner[c] = corner_face[other]
+            partner[c] = face_of(other, face_size, corner_face)
     repeated = np.empty(n_c, np.bool_)
     for c in range(n_c):
         repeated[c] = False
@@ -337,7 +349,7 @@ def _good_kernel(face_offsets, corner_edge, uses, use_start, use_corners, corner
         s = use_start[e]
         u, w = use_corners[s], use_corners[s + 1]
         c1, c2 = (u, w) if u < w else (w, u)  # (min and max of int32: two more compiles)
-        if corner_face[c1] == corner_face[c2] or repeated[c1]:
+        if repeated[c1] or face_of(c1, face_size, corner_face) == face_of(c2, face_size, corner_face):
             continue
         out_e[g], out_1[g], out_2[g] = e, c1, c2
         g += 1

@@ -25,7 +25,7 @@ from app.mesh import SMOOTH_OFF, PolygonMesh
 from app.normals.classes import Classes
 from app.normals.edges import EdgeTable
 from app.normals.face_normals import FaceNormals
-from app.normals.signed_union import _find, new_forest, number_components, union
+from app.normals.signed_union import _find, face_of, new_forest, next_of, number_components, union
 
 #: The normal a corner gets when neither its fan nor its face has one (a fan of degenerate
 #: faces only): +Z, as Blender does for zero-area faces.
@@ -82,7 +82,7 @@ class Fans:
 @njit(cache=True, nogil=True)
 def _fans(
     use_start, use_corners, corner_forward, corner_vertices, corner_next, corner_face, face_class,
-    material, group, smoothing, unit, degenerate, cos_crease,
+    material, group, smoothing, unit, degenerate, cos_crease, face_size,
 ):  # fmt: skip
     """Union-find over the corners: join the corners at both ends of every fan edge.
 
@@ -95,14 +95,8 @@ def _fans(
     n = corner_vertices.shape[0]
     parent, rel, conflict = new_forest(n, use_corners)  # of the index dtype of the edge table
     n_faces = face_class.shape[0]
-    # every face has three corners: corner c belongs to face c // 3 (loops written out
-    # here, not helpers or array expressions: each costs compile time of its own)
-    triangles = n == 3 * n_faces
-    if triangles:
-        for c in range(n):
-            if corner_face[c] != c // 3:
-                triangles = False
-                break
+    # where every face has face_size corners (PolygonMesh.uniform_face_size; 0 where not)
+    # a corner's face and next corner are computed rather than gathered (face_of, next_of)
     # one material, group and smoothing group for the whole mesh (the common case): the
     # per-face comparisons are all true and need not be gathered
     plain = smoothing.shape[0] == 0 or smoothing[0] != SMOOTH_OFF
@@ -119,26 +113,23 @@ def _fans(
                 if i > s:
                     break
                 c2 = use_corners[s + 1]
-                if triangles:  # corner 3 f + i: the face and the next corner are arithmetic
-                    f1, f2 = c1 // 3, c2 // 3
-                else:
-                    f1, f2 = corner_face[c1], corner_face[c2]
+                f1, f2 = face_of(c1, face_size, corner_face), face_of(c2, face_size, corner_face)
                 if f1 == f2 or face_class[f1] != face_class[f2]:
                     break
             else:
-                k = face_class[corner_face[c1]]
+                k = face_class[face_of(c1, face_size, corner_face)]
                 # the partner: the only other use of this class on the edge, found once (i < j)
                 mate = -1
                 count = 0
                 for j in range(s, t):
-                    if face_class[corner_face[use_corners[j]]] == k:
+                    if face_class[face_of(use_corners[j], face_size, corner_face)] == k:
                         count += 1
                         if j > i and mate < 0:
                             mate = use_corners[j]
                 if count != 2 or mate < 0:
                     continue
                 c2 = mate
-                f1, f2 = corner_face[c1], corner_face[c2]
+                f1, f2 = face_of(c1, face_size, corner_face), face_of(c2, face_size, corner_face)
                 if f1 == f2:
                     continue
             if not plain:
@@ -153,11 +144,7 @@ def _fans(
                     cos = -cos
                 if cos < cos_crease:
                     continue
-            if triangles:
-                n1 = c1 - 2 if c1 % 3 == 2 else c1 + 1
-                n2 = c2 - 2 if c2 % 3 == 2 else c2 + 1
-            else:
-                n1, n2 = corner_next[c1], corner_next[c2]
+            n1, n2 = next_of(c1, face_size, corner_next), next_of(c2, face_size, corner_next)
             # both run a -> b: corners at a are c1, c2; at b, n1, n2. Otherwise f2 runs
             # b -> a: its corner at a is n2, at b it is c2. (One call site per union, with
             # a variable flip: literal 0 and 1 arguments compiled two more specialisations.)
@@ -193,8 +180,8 @@ def corner_normals(
         edges.use_corners,
         edges.corner_forward,
         mesh.corner_vertices,
-        mesh.corner_next,
-        mesh.corner_face,
+        mesh.corner_next_or_empty,
+        mesh.corner_face_or_empty,
         classes.face_class,
         mesh.face_material,
         mesh.face_group,
@@ -202,6 +189,7 @@ def corner_normals(
         fn.unit,
         fn.degenerate,
         cos_crease,
+        np.int64(mesh.uniform_face_size),
     )
     normal, corner_output, n_output, n_fans, n_nonorientable, n_fallback, n_facing_away = _fan_kernel(
         root,
@@ -210,7 +198,7 @@ def corner_normals(
         _WEIGHT_MODE[Weights(weights)],
         fn.corner_angle,
         fn.area,
-        mesh.corner_face,
+        mesh.face_offsets,
         fn.unit,
         fn.degenerate,
         classes.face_sign,
@@ -230,7 +218,7 @@ def corner_normals(
 
 @njit(cache=True, nogil=True)
 def _fan_kernel(
-    root, parity, conflict, weight_mode, angle, area, corner_face, unit, degenerate, face_sign,
+    root, parity, conflict, weight_mode, angle, area, face_offsets, unit, degenerate, face_sign,
     fallback_normal, face_if_away,
 ):  # fmt: skip
     """Fan means, fallbacks and output vertex numbering, in two loops over the corners.
@@ -260,21 +248,21 @@ def _fan_kernel(
     fan_sum = np.empty((n_fans, 3))  # zeros (np.zeros: one more compile per dtype)
     for k in range(n_fans):
         fan_sum[k, 0] = fan_sum[k, 1] = fan_sum[k, 2] = 0.0
-    for c in range(n):
-        f = corner_face[c]
-        if degenerate[f]:
-            w = 0.0
-        elif weight_mode == 0:
-            w = 1.0
-        elif weight_mode == 1:
-            w = area[f]
-        else:
-            w = angle[c]
-        s = -w if parity[c] else w
-        r = fan[c]
-        fan_sum[r, 0] += s * unit[f, 0]
-        fan_sum[r, 1] += s * unit[f, 1]
-        fan_sum[r, 2] += s * unit[f, 2]
+    for f in range(face_offsets.shape[0] - 1):  # corner by corner, face by face: no (C,) gather
+        for c in range(face_offsets[f], face_offsets[f + 1]):
+            if degenerate[f]:
+                w = 0.0
+            elif weight_mode == 0:
+                w = 1.0
+            elif weight_mode == 1:
+                w = area[f]
+            else:
+                w = angle[c]
+            s = -w if parity[c] else w
+            r = fan[c]
+            fan_sum[r, 0] += s * unit[f, 0]
+            fan_sum[r, 1] += s * unit[f, 1]
+            fan_sum[r, 2] += s * unit[f, 2]
     normal = np.empty((n, 3))
     output = np.empty(n, np.int64)
     number = np.empty(2 * n_fans, root.dtype)  # output vertex of (fan, outward sign)
@@ -283,39 +271,39 @@ def _fan_kernel(
     n_output = 0
     n_fallback = 0
     n_facing_away = 0
-    for c in range(n):
-        f = corner_face[c]
-        r = fan[c]
-        s = -1.0 if parity[c] else 1.0
-        x, y, z = s * fan_sum[r, 0], s * fan_sum[r, 1], s * fan_sum[r, 2]
-        length = np.sqrt(x * x + y * y + z * z)
-        facing = x * unit[f, 0] + y * unit[f, 1] + z * unit[f, 2]
-        # Fallbacks, each stated once: where no mean exists (an odd cycle around the vertex,
-        # a zero mean) take the face normal. A mean facing away from the corner's own
-        # (non-degenerate) face is still the paper's average; only SharpCorners.FACE
-        # replaces it by the face normal.
-        odd = fan_conflict[r]
-        away = not odd and not degenerate[f] and facing <= 0.0 and length > 1e-300
-        if away:
-            n_facing_away += 1
-        fallback = odd or length <= 1e-300 or (face_if_away and away)
-        if fallback:
-            n_fallback += 1
-            if degenerate[f]:
-                normal[c, 0], normal[c, 1], normal[c, 2] = fallback_normal
-            else:
-                g = face_sign[f]
-                normal[c, 0], normal[c, 1], normal[c, 2] = g * unit[f, 0], g * unit[f, 1], g * unit[f, 2]
-            output[c] = n_output
-            n_output += 1
-            continue
-        g = face_sign[f] / length
-        normal[c, 0], normal[c, 1], normal[c, 2] = g * x, g * y, g * z
-        key = 2 * r + (1 if (parity[c] == 1) != (face_sign[f] < 0) else 0)
-        if number[key] < 0:
-            number[key] = n_output
-            n_output += 1
-        output[c] = number[key]
+    for f in range(face_offsets.shape[0] - 1):  # corner by corner, face by face: no (C,) gather
+        for c in range(face_offsets[f], face_offsets[f + 1]):
+            r = fan[c]
+            s = -1.0 if parity[c] else 1.0
+            x, y, z = s * fan_sum[r, 0], s * fan_sum[r, 1], s * fan_sum[r, 2]
+            length = np.sqrt(x * x + y * y + z * z)
+            facing = x * unit[f, 0] + y * unit[f, 1] + z * unit[f, 2]
+            # Fallbacks, each stated once: where no mean exists (an odd cycle around the vertex,
+            # a zero mean) take the face normal. A mean facing away from the corner's own
+            # (non-degenerate) face is still the paper's average; only SharpCorners.FACE
+            # replaces it by the face normal.
+            odd = fan_conflict[r]
+            away = not odd and not degenerate[f] and facing <= 0.0 and length > 1e-300
+            if away:
+                n_facing_away += 1
+            fallback = odd or length <= 1e-300 or (face_if_away and away)
+            if fallback:
+                n_fallback += 1
+                if degenerate[f]:
+                    normal[c, 0], normal[c, 1], normal[c, 2] = fallback_normal
+                else:
+                    g = face_sign[f]
+                    normal[c, 0], normal[c, 1], normal[c, 2] = g * unit[f, 0], g * unit[f, 1], g * unit[f, 2]
+                output[c] = n_output
+                n_output += 1
+                continue
+            g = face_sign[f] / length
+            normal[c, 0], normal[c, 1], normal[c, 2] = g * x, g * y, g * z
+            key = 2 * r + (1 if (parity[c] == 1) != (face_sign[f] < 0) else 0)
+            if number[key] < 0:
+                number[key] = n_output
+                n_output += 1
+            output[c] = number[key]
     n_nonorientable = 0
     for k in range(n_fans):
         if fan_conflict[k]:

@@ -18,6 +18,33 @@ from numba import njit
 
 
 @njit(cache=True, nogil=True)
+def face_of(c, face_size, corner_face):
+    """The face of corner c: c // face_size where every face has face_size corners
+    (``PolygonMesh.uniform_face_size`` > 0; no gather at random), else corner_face[c].
+    Triangles and quads divide by a literal (a multiply and a shift, not a division)."""
+    c = np.int64(c)
+    if face_size == 3:
+        return c // 3
+    if face_size == 4:
+        return c // 4
+    if face_size > 0:
+        return c // face_size
+    return np.int64(corner_face[c])
+
+
+@njit(cache=True, nogil=True)
+def next_of(c, face_size, corner_next):
+    """The next corner of c's face: arithmetic where every face has face_size corners,
+    else corner_next[c]."""
+    c = np.int64(c)
+    if face_size == 3:
+        return c - 2 if c % 3 == 2 else c + 1
+    if face_size > 0:
+        return c - (face_size - 1) if c % face_size == face_size - 1 else c + 1
+    return np.int64(corner_next[c])
+
+
+@njit(cache=True, nogil=True)
 def _find(parent, rel, x):
     root = x
     parity = 0

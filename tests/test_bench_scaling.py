@@ -1,0 +1,78 @@
+"""``phong-revisited bench scaling``: the engine's time per face across sizes, in fresh
+processes, three ways (app/bench_scaling.py)."""
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from app import bench_scaling
+from app.errors import PhongError
+
+
+def test_ways_parse_and_unknown_ones_are_refused():
+    assert bench_scaling.parse_ways("first, kept") == ["first", "kept"]
+    for bad in ("", "first,warm", ","):
+        with pytest.raises(PhongError, match="--ways"):
+            bench_scaling.parse_ways(bad)
+
+
+def test_a_repeated_call_sample_is_about_a_million_faces_of_calls():
+    assert bench_scaling.calls_per_sample(20_480) == 48
+    assert bench_scaling.calls_per_sample(1_310_720) == bench_scaling.calls_per_sample(5_242_880) == 1
+    assert bench_scaling.calls_per_sample(0) == bench_scaling.SAMPLE_FACES
+
+
+def test_only_the_kept_way_keeps_freed_memory(monkeypatch, tmp_path):
+    """The child of ``kept`` gets glibc's settings; the others run with none of them, even
+    where the benchmark's own environment has them."""
+    seen = {}
+
+    class Done:
+        returncode, stdout, stderr = 0, "1.0 2.0\n", ""
+
+    def fake_run(cmd, env, **kwargs):
+        seen[cmd[3]] = {k: env.get(k) for k in bench_scaling.KEPT_ENV}
+        return Done()
+
+    monkeypatch.setenv("MALLOC_MMAP_MAX_", "7")
+    monkeypatch.setattr(bench_scaling.subprocess, "run", fake_run)
+    for way in bench_scaling.WAYS:
+        assert bench_scaling._child(way, tmp_path / "x.npz", 1) == [(1.0, 2.0)]
+    assert seen["kept"] == bench_scaling.KEPT_ENV
+    assert seen["first"] == seen["default"] == dict.fromkeys(bench_scaling.KEPT_ENV)
+
+
+def test_bench_scaling_measures_every_way_and_size_in_child_processes():
+    proc = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "app",
+            "bench",
+            "scaling",
+            "--subdivisions",
+            "2,1",
+            "--processes",
+            "2",
+            "--samples",
+            "2",
+            "--json",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert proc.returncode == 0, proc.stderr
+    result = json.loads(proc.stdout)
+    assert [w["way"] for w in result["ways"]] == list(bench_scaling.WAYS)
+    for way in result["ways"]:
+        assert [s["faces"] for s in way["sizes"]] == [80, 320]  # sorted by size
+        for size in way["sizes"]:
+            assert size["samples"] == (2 if way["way"] == "first" else 4)
+            lo, hi = size["spread"]
+            assert 0 < lo <= size["ns_per_face"] <= hi
+        assert way["ratio_largest_to_smallest"] == pytest.approx(
+            way["sizes"][1]["ns_per_face"] / way["sizes"][0]["ns_per_face"]
+        )
