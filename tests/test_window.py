@@ -23,11 +23,18 @@ def test_window_targets_round_up_and_only_the_last_few_are_kept(renderer):
 
     fresh = Renderer(ctx=renderer.ctx)
     size = (1000, 700)
+
+    def up(n):
+        return -(-n // WINDOW_STEP) * WINDOW_STEP
+
     draw, resolve, pairs = fresh.window_target((10, 20, 110, 90), size, 4, aovs=("beauty",), formats=("f1",))
-    assert draw.size == resolve.size == (2 * WINDOW_STEP, 2 * WINDOW_STEP) and len(pairs) == 1
-    again = fresh.window_target((300, 400, 300 + 2 * WINDOW_STEP - 1, 401 + WINDOW_STEP), size, 4, aovs=("beauty",),
-                                formats=("f1",))  # fmt: skip
-    assert again[0] is draw  # the same rounded size: the same target
+    assert draw.size == resolve.size == (up(100), up(70)) and len(pairs) == 1
+    assert up(100) - WINDOW_STEP < 100 <= up(100)
+    # another rect whose sides round alike: the same target
+    again = fresh.window_target(
+        (300, 400, 300 + up(100) - WINDOW_STEP + 1, 400 + up(70)), size, 4, aovs=("beauty",), formats=("f1",)
+    )
+    assert again[0] is draw
     assert fresh.window_target((0, 0, 1000, 700), size, 1, aovs=("beauty",))[1].size == (1000, 700)  # clamped
     made, attachments = [], []
     for k in (1, 2, 3):

@@ -33,8 +33,10 @@ CURVED_MODES = ("quadratic", "pn")  # the modes whose field has the edges' b
 #: its linear field is drawn linear (the paper's footnote 9; ShadingGeometry.corner_arrays).
 LINEAR_BELOW = 0.1
 #: A window target's sides (``Renderer.window_target``) are rounded up to this many pixels,
-#: llvmpipe's tile, and the renderer keeps the last WINDOW_TARGETS of them.
-WINDOW_STEP = 64
+#: and the renderer keeps the last WINDOW_TARGETS of them. (16, not llvmpipe's 64-pixel
+#: tile: a partial tile is cleared only where it lies in the framebuffer, and a 1,042-pixel
+#: rect's window is then 1,056 wide, not 1,088: 1.3 of 45 ms less at 1920x1080, 4x.)
+WINDOW_STEP = 16
 WINDOW_TARGETS = 2
 #: A window's lower left corner is a multiple of this many pixels (``window_rect``).
 WINDOW_ALIGN = 4
