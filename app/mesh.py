@@ -18,9 +18,9 @@ SMOOTH_UNSPECIFIED = -1
 SMOOTH_OFF = 0
 
 
-#: The empty index array ``corner_face_or_empty`` and ``corner_next_or_empty`` give.
+#: The empty index array ``corner_face_or_empty`` and ``corner_next_or_empty`` give (writable
+#: like the arrays it stands for: numba compiles a read-only array type separately).
 _NO_INDEX = np.zeros(0, dtype=np.int64)
-_NO_INDEX.flags.writeable = False
 
 
 @dataclass(eq=False)

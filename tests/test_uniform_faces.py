@@ -80,3 +80,18 @@ def test_a_triangle_mesh_never_builds_its_corner_arrays():
     mesh = PolygonMesh.from_faces(np.random.default_rng(0).normal(size=(40, 3)), np.arange(120).reshape(40, 3) % 40)
     compute_normals(mesh, crease_deg=20)
     assert "corner_face" not in mesh.__dict__ and "corner_next" not in mesh.__dict__
+
+
+def test_triangle_and_mixed_meshes_share_every_kernels_compiled_specialisation():
+    """The empty stand-in for ``corner_face`` and ``corner_next`` has the arrays' numba type
+    (writable int64, C order): a read-only one made numba compile every pass twice, once per
+    kind of mesh (a cold start paid both)."""
+    import numba
+
+    v = np.zeros((8, 3))
+    tri = PolygonMesh.from_faces(v, [[0, 1, 2], [2, 1, 3]])
+    mixed = PolygonMesh.from_faces(v, [[0, 1, 2], [2, 1, 3, 4]])
+    for name in ("corner_face_or_empty", "corner_next_or_empty"):
+        a, b = getattr(tri, name), getattr(mixed, name)
+        assert len(a) == 0 and len(b) == 7
+        assert numba.typeof(a) == numba.typeof(b), name

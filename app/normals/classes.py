@@ -97,7 +97,7 @@ def _classes_kernel(
     for i in range(c1.shape[0]):
         # two good neighbours are consistent when they traverse their edge in opposite directions
         flip = 1 if corner_forward[c1[i]] == corner_forward[c2[i]] else 0
-        fa, fb = face_of(c1[i], face_size, corner_face), face_of(c2[i], face_size, corner_face)
+        fa, fb = face_of(np.int64(c1[i]), face_size, corner_face), face_of(np.int64(c2[i]), face_size, corner_face)
         union(parent, rel, conflict, fa, fb, flip)
     for x in range(n_faces):  # flatten: every face points at its root, with its parity
         _find(parent, rel, x)
@@ -133,20 +133,20 @@ def _classes_kernel(
         s, t = use_start[e], use_start[e + 1]
         u = use_corners[s]
         if t - s == 1:  # a boundary
-            open_[number[face_of(u, face_size, corner_face)]] = True
+            open_[number[face_of(np.int64(u), face_size, corner_face)]] = True
         elif t - s == 2:
             w = use_corners[s + 1]
-            k1 = number[face_of(u, face_size, corner_face)]
-            k2 = number[face_of(w, face_size, corner_face)]
+            k1 = number[face_of(np.int64(u), face_size, corner_face)]
+            k2 = number[face_of(np.int64(w), face_size, corner_face)]
             if k1 != k2:
                 open_[k1] = True
                 open_[k2] = True
         else:  # three or more uses: count each class's uses on the edge
             for i in range(s, t):
-                ki = number[face_of(use_corners[i], face_size, corner_face)]
+                ki = number[face_of(np.int64(use_corners[i]), face_size, corner_face)]
                 same = 0
                 for j in range(s, t):
-                    if number[face_of(use_corners[j], face_size, corner_face)] == ki:
+                    if number[face_of(np.int64(use_corners[j]), face_size, corner_face)] == ki:
                         same += 1
                 if same != 2:
                     open_[ki] = True

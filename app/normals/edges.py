@@ -127,7 +127,7 @@ def _edge_kernel(a, b, nxt, n_vertices, proto, face_size):
         count[v] = 0
     forward = np.empty(n, np.bool_)
     for c in range(n):
-        x, y = a[c], a[next_of(c, face_size, nxt)] if gather else b[c]
+        x, y = a[c], a[next_of(np.int64(c), face_size, nxt)] if gather else b[c]
         forward[c] = x < y
         if x != y:
             count[min(x, y) + 1] += 1
@@ -138,7 +138,7 @@ def _edge_kernel(a, b, nxt, n_vertices, proto, face_size):
     key = np.empty(m, dt)
     fill = count[:-1].copy()
     for c in range(n):
-        x, y = a[c], a[next_of(c, face_size, nxt)] if gather else b[c]
+        x, y = a[c], a[next_of(np.int64(c), face_size, nxt)] if gather else b[c]
         if x != y:
             lo = min(x, y)
             i = fill[lo]
@@ -318,7 +318,7 @@ def _good_kernel(face_offsets, corner_edge, uses, use_start, use_corners, corner
         if e >= 0 and uses[e] == 2:
             s = use_start[e]
             other = use_corners[s + 1] if use_corners[s] == c else use_corners[s]
-            partner[c] = face_of(other, face_size, corner_face)
+            partner[c] = face_of(np.int64(other), face_size, corner_face)
     repeated = np.empty(n_c, np.bool_)
     for c in range(n_c):
         repeated[c] = False
@@ -349,7 +349,8 @@ def _good_kernel(face_offsets, corner_edge, uses, use_start, use_corners, corner
         s = use_start[e]
         u, w = use_corners[s], use_corners[s + 1]
         c1, c2 = (u, w) if u < w else (w, u)  # (min and max of int32: two more compiles)
-        if repeated[c1] or face_of(c1, face_size, corner_face) == face_of(c2, face_size, corner_face):
+        f1, f2 = face_of(np.int64(c1), face_size, corner_face), face_of(np.int64(c2), face_size, corner_face)
+        if repeated[c1] or f1 == f2:
             continue
         out_e[g], out_1[g], out_2[g] = e, c1, c2
         g += 1

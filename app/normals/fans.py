@@ -113,23 +113,23 @@ def _fans(
                 if i > s:
                     break
                 c2 = use_corners[s + 1]
-                f1, f2 = face_of(c1, face_size, corner_face), face_of(c2, face_size, corner_face)
+                f1, f2 = face_of(np.int64(c1), face_size, corner_face), face_of(np.int64(c2), face_size, corner_face)
                 if f1 == f2 or face_class[f1] != face_class[f2]:
                     break
             else:
-                k = face_class[face_of(c1, face_size, corner_face)]
+                k = face_class[face_of(np.int64(c1), face_size, corner_face)]
                 # the partner: the only other use of this class on the edge, found once (i < j)
                 mate = -1
                 count = 0
                 for j in range(s, t):
-                    if face_class[face_of(use_corners[j], face_size, corner_face)] == k:
+                    if face_class[face_of(np.int64(use_corners[j]), face_size, corner_face)] == k:
                         count += 1
                         if j > i and mate < 0:
                             mate = use_corners[j]
                 if count != 2 or mate < 0:
                     continue
                 c2 = mate
-                f1, f2 = face_of(c1, face_size, corner_face), face_of(c2, face_size, corner_face)
+                f1, f2 = face_of(np.int64(c1), face_size, corner_face), face_of(np.int64(c2), face_size, corner_face)
                 if f1 == f2:
                     continue
             if not plain:
@@ -144,7 +144,7 @@ def _fans(
                     cos = -cos
                 if cos < cos_crease:
                     continue
-            n1, n2 = next_of(c1, face_size, corner_next), next_of(c2, face_size, corner_next)
+            n1, n2 = next_of(np.int64(c1), face_size, corner_next), next_of(np.int64(c2), face_size, corner_next)
             # both run a -> b: corners at a are c1, c2; at b, n1, n2. Otherwise f2 runs
             # b -> a: its corner at a is n2, at b it is c2. (One call site per union, with
             # a variable flip: literal 0 and 1 arguments compiled two more specialisations.)
