@@ -29,10 +29,13 @@ from pathlib import Path
 import numpy as np
 
 from app.cliargs import count, fraction, subdivision_list
+from app.errors import PhongError
 
 
 def add_parser(sub) -> None:
-    p = sub.add_parser("bench", help="benchmarks (timings as ratios, measured in one run)")
+    p = sub.add_parser(
+        "bench", help="benchmarks (implementations compared side by side in one run; scaling: time per face by size)"
+    )
     bsub = p.add_subparsers(dest="bench", required=True, metavar="BENCH")
     n = bsub.add_parser("normals", help="the normals engine against trimesh")
     n.add_argument(
@@ -120,12 +123,18 @@ def _timed_process(cmd: list[str]) -> tuple[float, float]:
     the launcher's start, about 20 ms)."""
     t0 = time.perf_counter()
     with tempfile.TemporaryFile() as err:
-        proc = subprocess.run([sys.executable, "-c", _LAUNCHER, *cmd], stdout=subprocess.PIPE, stderr=err)
+        proc = subprocess.run([sys.executable, "-I", "-c", _LAUNCHER, *cmd], stdout=subprocess.PIPE, stderr=err)
         wall = time.perf_counter() - t0
         if proc.returncode != 0:
             err.seek(0)
-            raise RuntimeError(f"{' '.join(cmd)} failed:\n{err.read().decode(errors='replace')}")
+            raise PhongError(f"{' '.join(cmd)} failed: {last_line(err.read().decode(errors='replace'))}")
     return wall, int(proc.stdout.split()[-1]) / 1024.0
+
+
+def last_line(text: str) -> str:
+    """The last non-empty line of a child's error output (its exception, for a traceback)."""
+    lines = [line.strip() for line in text.splitlines() if line.strip()]
+    return lines[-1] if lines else "no error output"
 
 
 def _peer_calls(vertices, faces) -> dict:
@@ -284,7 +293,7 @@ def _run_bench_normals(args) -> int:
                 _write_plain_obj(src, vertices, faces)
                 runs = [
                     _timed_process(
-                        [sys.executable, "-m", "app", "normals", str(src), "-o", str(tmp / f"ours{sub}.obj")]
+                        [sys.executable, "-I", "-m", "app", "normals", str(src), "-o", str(tmp / f"ours{sub}.obj")]
                     )
                     for _ in range(args.command_repeat)
                 ]
@@ -293,7 +302,9 @@ def _run_bench_normals(args) -> int:
                 row["command_peak_mib"] = max(r[1] for r in runs)
             if not args.no_trimesh and not args.no_command:
                 runs = [
-                    _timed_process([sys.executable, "-c", _TRIMESH_SCRIPT, str(src), str(tmp / f"trimesh{sub}.obj")])
+                    _timed_process(
+                        [sys.executable, "-I", "-c", _TRIMESH_SCRIPT, str(src), str(tmp / f"trimesh{sub}.obj")]
+                    )
                     for _ in range(args.trimesh_repeat)
                 ]
                 theirs = statistics.median(r[0] for r in runs)

@@ -4,7 +4,7 @@
 normals`` makes them), CPU time (user + system, ``getrusage``) per face, each sample in a
 fresh child process, the sizes and ways interleaved, three ways:
 
-* ``first``: the first call in a process (after a call on a 320-face sphere has loaded the
+* ``first``: the first call in a process (after a call on an 80-face sphere has loaded the
   compiled kernels): what ``phong-revisited normals`` pays, every array on fresh pages;
 * ``kept``: repeated calls with glibc keeping freed memory for reuse (``MALLOC_MMAP_MAX_=0``,
   ``MALLOC_TRIM_THRESHOLD_`` above any call): the passes' own work, no page zeroed twice;
@@ -19,6 +19,7 @@ processes and samples; the ratio is the largest size's against the smallest's.
 
 from __future__ import annotations
 
+import argparse
 import json
 import os
 import subprocess
@@ -36,6 +37,8 @@ KEPT_ENV = {"MALLOC_MMAP_MAX_": "0", "MALLOC_TRIM_THRESHOLD_": str(2**62)}
 #: Faces of calls per repeated-call sample.
 SAMPLE_FACES = 1_000_000
 
+#: The child's program, run isolated (``python -I``): the installed package, never an ``app``
+#: folder in the current directory.
 _WORKER = "import sys; from app.bench_scaling import worker; sys.exit(worker(sys.argv[1:]))"
 
 
@@ -55,19 +58,25 @@ def add_parser(bsub) -> None:
     p.add_argument("--flip", type=fraction, default=0.3, help="fraction of faces flipped (default 0.3)")
     p.add_argument("--processes", type=count, default=3, help="fresh processes per way and size (default 3)")
     p.add_argument("--samples", type=count, default=5, help="samples per process of the repeated calls (default 5)")
-    p.add_argument("--ways", default=",".join(WAYS), help=f"comma separated, of {', '.join(WAYS)} (default all)")
+    p.add_argument(
+        "--ways",
+        type=parse_ways,
+        default=list(WAYS),
+        help=f"comma separated, of {', '.join(WAYS)} (default all)",
+    )
     p.add_argument("--json", action="store_true", help="print JSON instead of a table")
     p.set_defaults(run=run)
 
 
 def parse_ways(text: str) -> list[str]:
-    from app.errors import PhongError
-
+    """``--ways``: comma separated names of WAYS, each once, in the order given."""
     ways = [w.strip() for w in text.split(",") if w.strip()]
     bad = [w for w in ways if w not in WAYS]
-    if bad or not ways:
-        raise PhongError(f"--ways {text!r}: expected a comma separated list of {', '.join(WAYS)}")
-    return ways
+    if bad:
+        raise argparse.ArgumentTypeError(f"{', '.join(map(repr, bad))}: expected {', '.join(WAYS)}")
+    if not ways:
+        raise argparse.ArgumentTypeError(f"{text!r}: expected a comma separated list of {', '.join(WAYS)}")
+    return list(dict.fromkeys(ways))
 
 
 def calls_per_sample(faces: int) -> int:
@@ -116,17 +125,20 @@ def _child(way: str, path: Path, samples: int) -> list[tuple[float, float]]:
     if way == "kept":
         env.update(KEPT_ENV)
     proc = subprocess.run(
-        [sys.executable, "-c", _WORKER, way, str(path), str(samples)], env=env, capture_output=True, text=True
+        [sys.executable, "-I", "-c", _WORKER, way, str(path), str(samples)], env=env, capture_output=True, text=True
     )
     if proc.returncode != 0:
-        raise RuntimeError(f"bench scaling: the {way} child on {path.name} failed:\n{proc.stderr}")
+        from app.bench import last_line
+        from app.errors import PhongError
+
+        raise PhongError(f"bench scaling: the {way} child on {path.name} failed: {last_line(proc.stderr)}")
     return [tuple(float(x) for x in line.split()) for line in proc.stdout.split("\n") if line.strip()]
 
 
 def run(args) -> int:
     from app.bench import flipped_sphere
 
-    ways = parse_ways(args.ways)
+    ways = args.ways
     subdivisions = sorted(set(args.subdivisions))
     samples = {(w, s): [] for w in ways for s in subdivisions}
     faces = {}
@@ -163,7 +175,14 @@ def run(args) -> int:
         first, last = row["sizes"][0], row["sizes"][-1]
         row["ratio_largest_to_smallest"] = last["ns_per_face"] / first["ns_per_face"]
         rows.append(row)
-    result = {"bench": "scaling", "processes": args.processes, "samples_per_process": args.samples, "ways": rows}
+    result = {
+        "bench": "scaling",
+        "subdivisions": subdivisions,
+        "flip": args.flip,
+        "processes": args.processes,
+        "samples_per_process": args.samples,
+        "ways": rows,
+    }
     if args.json:
         print(json.dumps(result, indent=2))
         return 0

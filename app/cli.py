@@ -188,6 +188,13 @@ def main(argv: list[str] | None = None) -> int:
         where = f"{exc.filename}: " if exc.filename else ""
         print(f"phong-revisited: error: {where}{exc.strerror or exc}", file=sys.stderr)
         return EXIT_ERROR
+    except MemoryError:
+        print(
+            "phong-revisited: error: out of memory: the mesh or the image is too large for the memory this process "
+            "may use (a smaller --size, fewer --samples, or a machine with more memory)",
+            file=sys.stderr,
+        )
+        return EXIT_ERROR
     except KeyboardInterrupt:
         print("phong-revisited: interrupted", file=sys.stderr)
         return 130

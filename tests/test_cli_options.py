@@ -48,3 +48,31 @@ def test_normals_sharp_corners_reaches_the_engine_and_the_report(tmp_path):
     away = reports["average"]["facing_away_corners"]
     assert away > 0 and reports["face"]["facing_away_corners"] == away
     assert reports["average"]["fallback_corners"] == 0 and reports["face"]["fallback_corners"] == away
+
+
+@pytest.mark.parametrize("alpha", ["-1", "2", "1.0001"])
+def test_a_background_alpha_outside_0_to_1_is_refused(tmp_path, alpha):
+    """The PNG clamped such an alpha and the EXR kept it: one or the other was wrong."""
+    out = tmp_path / "x.png"
+    p = run(
+        "render", str(REAL_MESHES / "spot.obj"), "-o", str(out), "--size", "32x24", "--background", f"1,0,0,{alpha}"
+    )
+    one_line_error(p, "--background", f"the alpha {float(alpha):g} is outside 0 to 1")
+    assert not out.exists()
+
+
+def test_running_out_of_memory_is_one_line(monkeypatch, capsys):
+    """Whatever command runs out (a huge mesh, a huge image under a memory limit): one line,
+    exit 2, no traceback."""
+    from app import cli
+
+    parser = cli.build_parser()
+
+    def boom(args):
+        raise MemoryError
+
+    monkeypatch.setattr(cli, "build_parser", lambda: parser)
+    monkeypatch.setattr(parser, "parse_args", lambda argv: type("A", (), {"run": staticmethod(boom)})())
+    assert cli.main(["normals"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("phong-revisited: error: out of memory")

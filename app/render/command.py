@@ -48,7 +48,8 @@ def add_parser(sub) -> None:
         "--aov",
         choices=AOVS,
         default="beauty",
-        help="beauty (PNG or EXR, with alpha; the default), or the world-space normal or position (float EXR)",
+        help="beauty (PNG or EXR, with straight alpha; the default; an EXR holds the PNG's display-encoded sRGB "
+        "colour as floats, not linear light), or the world-space normal or position (float EXR)",
     )
     p.add_argument(
         "--samples", type=count, default=4, help="MSAA samples: 1, 2, 4, ... up to the renderer's limit (default 4)"
@@ -169,6 +170,8 @@ def rig_from_args(args):
         value = getattr(args, name)
         if value is not None:
             setattr(rig, name, parse_vector(value, n, f"--{name}"))
+    if args.background is not None and not 0.0 <= rig.background[3] <= 1.0:
+        raise PhongError(f"--background {args.background!r}: the alpha {rig.background[3]:g} is outside 0 to 1")
     for name in ("shininess", "exposure"):
         value = getattr(args, name)
         if value is not None:
