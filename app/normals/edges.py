@@ -94,7 +94,7 @@ def corner_edge_table(
     a = np.ascontiguousarray(a, dtype=np.int64)
     if b is None:
         b = np.zeros(0, np.int64)
-        nxt = np.ascontiguousarray(nxt if nxt is not None else np.zeros(0), dtype=np.int64)
+        nxt = np.ascontiguousarray(nxt, dtype=np.int64)
     else:
         b = np.ascontiguousarray(b, dtype=np.int64)
         nxt = np.zeros(0, np.int64)

@@ -91,12 +91,12 @@ def _fans(
     neither face flat, dihedral angle within the crease). Its two faces' corners at each
     end are joined, with a flip when the faces traverse the edge the same way (their input
     windings disagree). Edges with more uses are split by class first (a small count).
+    Where every face has ``face_size`` corners (PolygonMesh.uniform_face_size; 0 where not)
+    a corner's face and next corner are computed, not gathered (face_of, next_of).
     """
     n = corner_vertices.shape[0]
     parent, rel, conflict = new_forest(n, use_corners)  # of the index dtype of the edge table
     n_faces = face_class.shape[0]
-    # where every face has face_size corners (PolygonMesh.uniform_face_size; 0 where not)
-    # a corner's face and next corner are computed rather than gathered (face_of, next_of)
     # one material, group and smoothing group for the whole mesh (the common case): the
     # per-face comparisons are all true and need not be gathered
     plain = smoothing.shape[0] == 0 or smoothing[0] != SMOOTH_OFF
@@ -113,11 +113,11 @@ def _fans(
                 if i > s:
                     break
                 c2 = use_corners[s + 1]
-                f1, f2 = face_of(np.int64(c1), face_size, corner_face), face_of(np.int64(c2), face_size, corner_face)
+                f1, f2 = face_of(c1, face_size, corner_face), face_of(np.int64(c2), face_size, corner_face)
                 if f1 == f2 or face_class[f1] != face_class[f2]:
                     break
             else:
-                k = face_class[face_of(np.int64(c1), face_size, corner_face)]
+                k = face_class[face_of(c1, face_size, corner_face)]
                 # the partner: the only other use of this class on the edge, found once (i < j)
                 mate = -1
                 count = 0
@@ -129,7 +129,7 @@ def _fans(
                 if count != 2 or mate < 0:
                     continue
                 c2 = mate
-                f1, f2 = face_of(np.int64(c1), face_size, corner_face), face_of(np.int64(c2), face_size, corner_face)
+                f1, f2 = face_of(c1, face_size, corner_face), face_of(np.int64(c2), face_size, corner_face)
                 if f1 == f2:
                     continue
             if not plain:
@@ -144,7 +144,7 @@ def _fans(
                     cos = -cos
                 if cos < cos_crease:
                     continue
-            n1, n2 = next_of(np.int64(c1), face_size, corner_next), next_of(np.int64(c2), face_size, corner_next)
+            n1, n2 = next_of(c1, face_size, corner_next), next_of(np.int64(c2), face_size, corner_next)
             # both run a -> b: corners at a are c1, c2; at b, n1, n2. Otherwise f2 runs
             # b -> a: its corner at a is n2, at b it is c2. (One call site per union, with
             # a variable flip: literal 0 and 1 arguments compiled two more specialisations.)

@@ -56,8 +56,8 @@ def compose8(region: np.ndarray, out: np.ndarray, x0: int, top: int, bg8: np.nda
     ``background8``) and place ``region`` ((h, w, 4) uint8 premultiplied, bottom row first, as
     GL reads it back) at column ``x0`` and row ``top`` of it, flipped and made straight over
     ``background`` ((4,) float32): ``unpremultiply8`` of the region, value for value, in one
-    pass over ``out`` instead of numpy's masks and copies (3.1 against 1.0 ms for 1.1 M
-    pixels here)."""
+    pass over ``out`` instead of numpy's masks and copies (1.6 against 3.1 ms for a 1.1 M-pixel
+    region in a 1920x1080 frame here)."""
     if region.shape[0] and region.shape[1]:
         if not (
             0 <= x0 and x0 + region.shape[1] <= out.shape[1] and 0 <= top and top + region.shape[0] <= out.shape[0]

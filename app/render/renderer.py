@@ -443,17 +443,11 @@ class Renderer:
         one-attachment framebuffers, so the blit is unambiguous. A size or sample count the
         context cannot take is a PhongError (:meth:`check_target`). ``formats``: the
         format of each AOV's attachment, AOV_FORMATS' unless given (``render_beauty8``)."""
-        import moderngl
-
         formats = tuple(formats or (AOV_FORMATS[a] for a in aovs))
         key = (size, samples, tag, aovs, formats)
         if key not in self._targets:
             self.check_target(size, samples, aovs)
-            try:
-                self._targets[key] = self._new_target(size, samples, formats)
-            except moderngl.Error as exc:  # GL_OUT_OF_MEMORY and the like
-                w, h = size
-                raise PhongError(f"cannot make a {w}x{h} framebuffer with {samples} samples: {exc}") from None
+            self._targets[key] = self._new_target(size, samples, formats)
         return self._targets[key]
 
     def window_target(self, rect, size, samples, tag="", aovs=AOVS, formats=None):
@@ -463,8 +457,6 @@ class Renderer:
         holds, not what the draw covers (llvmpipe clears whole framebuffers tile by tile;
         a scissored clear is a quad drawn over every sample), so a target cut to the rect
         is what keeps a 4x MSAA frame's clear, resolve and bins to the mesh's pixels."""
-        import moderngl
-
         x0, y0, x1, y1 = rect
         w, h = size
         tw = min(-(-(x1 - x0) // WINDOW_STEP) * WINDOW_STEP, w)
@@ -475,16 +467,22 @@ class Renderer:
             self._windows[key] = self._windows.pop(key)  # the most recent last
         else:
             self.check_target(tuple(size), samples, aovs)  # the frame's limits, not the window's
-            try:
-                made = self._new_target((tw, th), samples, formats)
-            except moderngl.Error as exc:
-                raise PhongError(f"cannot make a {tw}x{th} framebuffer with {samples} samples: {exc}") from None
-            self._windows[key] = made
+            self._windows[key] = self._new_target((tw, th), samples, formats)
             while len(self._windows) > WINDOW_TARGETS:
                 release_target(self._windows.pop(next(iter(self._windows))))
         return self._windows[key]
 
     def _new_target(self, size, samples, formats):
+        """A new (draw, resolve, pairs) triple; a PhongError where GL cannot make it."""
+        import moderngl
+
+        try:
+            return self._make_target(size, samples, formats)
+        except moderngl.Error as exc:  # GL_OUT_OF_MEMORY and the like
+            w, h = size
+            raise PhongError(f"cannot make a {w}x{h} framebuffer with {samples} samples: {exc}") from None
+
+    def _make_target(self, size, samples, formats):
         ctx = self.ctx
         textures = [ctx.texture(size, 4, dtype=f) for f in formats]
         # the resolved target needs a depth buffer only where it is drawn in (no MSAA)
