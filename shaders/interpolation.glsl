@@ -127,10 +127,18 @@ vec2 convex_inverse_bilinear(vec3 k, vec4 c) {
     return max(t.z, t.w) < max(t.x, t.y) ? b : a;
 }
 
-// A trapezoid (convex, two opposite sides parallel in its plane: j2 = 0, or k2 = 0 with
-// swapped = 1): one parameter is affine in the point and the other the ratio of two affine
-// quantities, k = (-j0, j1, -k0) (or (-k0, k1, -j0)); the other root lies at infinity.
-vec2 trapezoid_inverse_bilinear(vec3 k, float swapped) {
-    vec2 uv = vec2(k.x / k.y, k.z);
-    return swapped > 0.5 ? uv.yx : uv;
+// A trapezoid (convex, two opposite sides parallel in its plane): one parameter of the map,
+// t, is affine in the point and the other the ratio r = num / den of two affine quantities
+// (the other root lies at infinity), so the field as a polynomial in (r, t) is
+// N = A + t^2 X + r (P + t^2 Y + r Q) with A, P, Q affine in t, which the rasterizer
+// interpolates (app/render/geometry.py, trapezoid_terms; phong_trapezoid.vert). r and t
+// clamped to the quad, as the reference clamps (u, v), and A, P, Q at that t.
+vec3 trapezoid_field(float r, float t, vec3 a, vec3 p, vec3 q, vec3 x, vec3 y) {
+    float t2 = t * t;
+    return a + t2 * x + r * (p + t2 * y + r * q);
+}
+// The linear field of the same corners from the curved terms (--occluded linear): the
+// b terms dropped, N = A + t X + r (P + Q + t Y).
+vec3 trapezoid_field_linear(float r, float t, vec3 a, vec3 p, vec3 q, vec3 x, vec3 y) {
+    return a + t * x + r * (p + q + t * y);
 }

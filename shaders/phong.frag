@@ -1,7 +1,8 @@
 #version 330 core
 // Per-fragment shading for one MODE (flat, gouraud, linear, quadratic); QUAD is defined
 // for the quad programs, and QUAD_CONVEX too for the corners pipeline's convex quads (with
-// QUAD_TRAPEZOID for its trapezoids). Writes the AOVs its target has (outputs.glsl).
+// QUAD_TRAPEZOID for its trapezoids, phong_trapezoid.vert, and MULTISAMPLED for those of a
+// multisampled target). Writes the AOVs its target has (outputs.glsl).
 // Normals and b vectors arrive in world space (see phong.vert and the geometry shaders).
 #include "modes.glsl"
 #include "interpolation.glsl"
@@ -9,13 +10,25 @@
 in vec3 f_world;
 #if MODE == MODE_FLAT
 flat in vec3 f_face;
+#elif defined(QUAD_TRAPEZOID)
+in vec3 f_ratio;  // num, den, t (phong_trapezoid.vert)
+in vec3 f_a;      // A, P (Q): the field's terms affine in t
+in vec3 f_p;
+  #if CURVED
+in vec3 f_q;
+flat in vec3 f_x; // X, Y: its t^2 terms
+flat in vec3 f_y;
+  #endif
+  #ifdef MULTISAMPLED
+flat in vec3 f_da;  // the slopes of A, P (Q) in t
+flat in vec3 f_dp;
+    #if CURVED
+flat in vec3 f_dq;
+    #endif
+  #endif
 #elif defined(QUAD_CONVEX)
 in vec3 f_k;      // the inverse bilinear map's affine coefficients (phong_quad_convex.vert)
-  #ifdef QUAD_TRAPEZOID
-flat in float f_k2;
-  #else
 flat in vec4 f_k2;
-  #endif
 flat in vec3 f_c[QUAD_TERMS];  // the field's coefficients (interpolation.glsl, quad_field)
 #elif defined(QUAD)
 in vec2 f_plane;
@@ -43,11 +56,11 @@ const float OCCLUSION_FADE = 0.1;  // app/interpolation.py OCCLUSION_FADE
 #include "texture.glsl"
 #include "environment.glsl"
 void main() {
-#if MODE != MODE_FLAT && defined(QUAD_TRAPEZOID)
-    vec2 uv = clamp(trapezoid_inverse_bilinear(f_k, f_k2), 0.0, 1.0);
-#elif MODE != MODE_FLAT && defined(QUAD_CONVEX)
+#if MODE == MODE_FLAT || defined(QUAD_TRAPEZOID)
+    // no (u, v): flat needs none; a trapezoid's field is in (r, t) below
+#elif defined(QUAD_CONVEX)
     vec2 uv = clamp(convex_inverse_bilinear(f_k, f_k2), 0.0, 1.0);
-#elif MODE != MODE_FLAT && defined(QUAD)
+#elif defined(QUAD)
     vec2 uv = clamp(inverse_bilinear(f_plane, vec2(0.0), f_q12.xy, f_q12.zw, f_q3), 0.0, 1.0);
 #endif
 #if MODE == MODE_FLAT
@@ -59,6 +72,31 @@ void main() {
 #elif MODE == MODE_GOURAUD
     vec3 color = f_color;
     vec3 n = normalize(f_normal);
+#elif defined(QUAD_TRAPEZOID)
+    float r = clamp(f_ratio.x / f_ratio.y, 0.0, 1.0), t = clamp(f_ratio.z, 0.0, 1.0);
+    vec3 a = f_a, p = f_p;
+  #if CURVED
+    vec3 q = f_q;
+  #endif
+  #ifdef MULTISAMPLED
+    // The fragment is shaded at the pixel's centre, which can lie outside the quad (where
+    // it covers only some of the pixel's samples): A, P, Q move to the clamped t. At one
+    // sample a centre is inside, t is already in [0, 1] and the slopes are not needed.
+    float e = t - f_ratio.z;
+    a += e * f_da;
+    p += e * f_dp;
+    #if CURVED
+    q += e * f_dq;
+    #endif
+  #endif
+  #if CURVED
+    vec3 field = trapezoid_field(r, t, a, p, q, f_x, f_y);
+    #if defined(OCCLUDED_LINEAR)
+    vec3 lin = trapezoid_field_linear(r, t, a, p, q, f_x, f_y);
+    #endif
+  #else
+    vec3 field = a + r * p;
+  #endif
 #elif defined(QUAD_CONVEX)
     vec3 field = quad_field(uv, f_c);
   #if CURVED && defined(OCCLUDED_LINEAR)

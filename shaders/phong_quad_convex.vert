@@ -3,22 +3,17 @@
 // as phong_quad_corner.vert, the triangles (0, 1, 3) and (3, 1, 2) of each quad's own four
 // corners, but in place of the plane positions each corner carries the inverse bilinear
 // map's coefficients that are affine in the point (k0, k1, j0 at this corner), which the
-// rasterizer interpolates, and those constant per quad (k2, j2 and their reciprocals; a
-// trapezoid's (QUAD_TRAPEZOID): whether u and v are swapped), and in place of the corner
-// normals and b the field's coefficients as a polynomial in (u, v), all made on the host
-// (ShadingGeometry.quad_corner_arrays). Only quads convex with room to spare come here: for
-// them the point's root of the map is known (interpolation.glsl, convex_inverse_bilinear,
-// trapezoid_inverse_bilinear). The fragment shader is phong.frag's QUAD branch with
-// QUAD_CONVEX.
+// rasterizer interpolates, and those constant per quad (k2, j2 and their reciprocals), and
+// in place of the corner normals and b the field's coefficients as a polynomial in (u, v),
+// all made on the host (ShadingGeometry.quad_corner_arrays). Only quads convex with room to
+// spare come here: for them the point's root of the map is known (interpolation.glsl,
+// convex_inverse_bilinear); trapezoids go through phong_trapezoid.vert. The fragment shader
+// is phong.frag's QUAD branch with QUAD_CONVEX.
 #include "modes.glsl"
 #include "interpolation.glsl"
 in vec3 in_position;
-in vec3 in_k;             // k0, k1, j0 at this corner (a trapezoid's: -j0, j1, -k0, or swapped)
-#ifdef QUAD_TRAPEZOID
-in float in_k2;           // 1 where u and v are swapped
-#else
+in vec3 in_k;             // k0, k1, j0 at this corner
 in vec4 in_k2;            // k2, j2, 1 / k2, 1 / j2
-#endif
 in vec3 in_c0;            // the field's coefficients (interpolation.glsl, quad_field),
 in vec3 in_c1;            // object space
 in vec3 in_c2;
@@ -34,11 +29,7 @@ uniform mat4 u_model;
 uniform mat3 u_normal_matrix;
 out vec3 f_world;
 out vec3 f_k;
-#ifdef QUAD_TRAPEZOID
-flat out float f_k2;
-#else
 flat out vec4 f_k2;
-#endif
 flat out vec3 f_c[QUAD_TERMS];
 void main() {
     f_world = (u_model * vec4(in_position, 1.0)).xyz;

@@ -198,10 +198,19 @@ def _glsl_convex_roots(k, c):
     return a, b, np.where(nearer[:, None], b, a)
 
 
-def _glsl_trapezoid_uv(k, swapped):
-    """shaders/interpolation.glsl trapezoid_inverse_bilinear, in numpy."""
-    uv = np.column_stack([k[:, 0] / k[:, 1], k[:, 2]])
-    return uv[:, ::-1] if swapped > 0.5 else uv
+def _glsl_trapezoid_field(ratio, a, p, q=None, x=None, y=None, slopes=None):
+    """phong.frag's trapezoid branch (shaders/interpolation.glsl trapezoid_field), in numpy:
+    ratio (S, 3) and the smooth terms (S, 3) as interpolated, the flat ones (3,); with
+    ``slopes`` (dA, dP, dQ) as a multisampled target's program moves A, P, Q to the clamped t."""
+    r = np.clip(ratio[:, 0] / ratio[:, 1], 0, 1)[:, None]
+    t = np.clip(ratio[:, 2], 0, 1)[:, None]
+    if slopes is not None:
+        e = t - ratio[:, 2:3]
+        a, p = a + e * slopes[0], p + e * slopes[1]
+        q = None if q is None else q + e * slopes[2]
+    if q is None:
+        return a + r * p
+    return a + t * t * x + r * (p + t * t * y + r * q)
 
 
 def _quad_sheet_geometry(quads):
@@ -285,15 +294,82 @@ def test_trapezoids_take_one_division_and_stay_within_4e5_of_the_map(parallel):
     assert ((kind == TRAPEZOID) == ((small < TRAPEZOID_BELOW) & (kind != GENERAL))).all()
     assert 50 < (kind == TRAPEZOID).sum() < m - 50
     g = _quad_sheet_geometry(q[kind == TRAPEZOID])
-    arrays = g.quad_corner_arrays("linear", TRAPEZOID).reshape(-1, 4, 19).astype(np.float64)
+    arrays = g.quad_corner_arrays("linear", TRAPEZOID).reshape(-1, 4, 12).astype(np.float64)
     assert len(arrays) == (kind == TRAPEZOID).sum()
-    assert {int(c[0, 6]) for c in arrays} == ({0} if parallel == "01-32" else {1})
     uv = square_lattice(12)
     for corners in arrays:
         p = corners[:, :3]
         x = _bilinear(p[:, :2], uv)
-        k = _affine_at(corners[:, 3:6], quad_planes(p[None])[0], _to_plane(x, p))
-        np.testing.assert_allclose(_glsl_trapezoid_uv(k, corners[0, 6]), uv, atol=4e-5)
+        ratio = _affine_at(corners[:, 3:6], quad_planes(p[None])[0], _to_plane(x, p))
+        rt = np.column_stack([ratio[:, 0] / ratio[:, 1], ratio[:, 2]])
+        np.testing.assert_allclose(rt if parallel == "01-32" else rt[:, ::-1], uv, atol=4e-5)
+
+
+@pytest.mark.parametrize("mode", ["linear", "quadratic"])
+@pytest.mark.parametrize("parallel", ["01-32", "03-12"])
+def test_the_trapezoid_arrays_give_the_quad_field_inside_and_the_clamped_field_beyond(mode, parallel):
+    """On trapezoids with random corner normals, A, P, Q interpolated as the rasterizer does
+    and put through phong.frag's trapezoid branch give the quad field (quad_field on
+    quad_field_coefficients, the polynomial the convex path evaluates) at the map's (u, v)
+    inside the quad, whichever pair of sides is parallel; and beyond the quad (a pixel
+    centre outside it, MSAA), with the slopes (ShadingGeometry.trapezoid_slopes), the field
+    at the clamped (u, v), as the reference clamps it, where without them A, P, Q would run
+    on along t."""
+    from app.mesh import PolygonMesh
+
+    rng = np.random.default_rng(8)
+    m = 60
+    h, a, b, off = rng.uniform(0.5, 2, m), rng.uniform(0.5, 2, m), rng.uniform(0.5, 2, m), rng.uniform(-0.3, 0.3, m)
+    quads = np.zeros((m, 4, 3))
+    quads[:, 1, 0] = a
+    quads[:, 2, :2] = np.column_stack([off + b, h])
+    quads[:, 3, :2] = np.column_stack([off, h])
+    if parallel == "03-12":
+        quads = quads[:, [3, 0, 1, 2]]
+    mesh = PolygonMesh.from_faces(quads.reshape(-1, 3), np.arange(4 * m).reshape(-1, 4))
+    n = unit(np.array([0.0, 0.0, 1.0]) + 0.4 * rng.normal(size=(mesh.n_corners, 3)))
+    g = shading_geometry(mesh, n, pairs=False)
+    arrays = g.quad_corner_arrays(mode, TRAPEZOID).astype(np.float64).reshape(m, 4, -1)
+    slopes = g.trapezoid_slopes(mode).astype(np.float64).reshape(m, 4, -1)
+    assert arrays.shape[2] == (21 if mode == "quadratic" else 12)
+    assert slopes.shape[2] == (9 if mode == "quadratic" else 6)
+    curved = mode != "linear"
+    uv = square_lattice(10)
+    out = np.array([[-0.6, 0.3], [0.4, 1.5], [1.3, -0.2], [0.5, -2.0]])  # beyond each side, in (u, v)
+    moved = 0
+    e0, e1 = np.array([(0, 1), (3, 2), (0, 3), (1, 2)]).T  # the edges of the b's
+    for i, corners in enumerate(arrays):
+        pq, nq = corners[:, :3], n[g._quad_corners[i]].astype(np.float32).astype(np.float64)  # as drawn
+        b = edge_bulges_along(pq[None, e0], pq[None, e1], nq[None, e0], nq[None, e1], mode) if curved else None
+        c = quad_field_coefficients(nq[None], b)[0]
+        inside = _trapezoid_at(corners, None, uv, curved)
+        np.testing.assert_allclose(inside, _quad_field_at(c, uv, curved), atol=2e-5)
+        np.testing.assert_allclose(_trapezoid_at(corners, slopes[i, 0], uv, curved), inside, atol=1e-12)
+        beyond = _trapezoid_at(corners, slopes[i, 0], out, curved)
+        np.testing.assert_allclose(beyond, _quad_field_at(c, out, curved), atol=2e-5)
+        moved += int(np.abs(_trapezoid_at(corners, None, out, curved) - beyond).max() > 1e-2)
+    assert moved > m / 2  # the slopes do move them there
+
+
+def _quad_field_at(c, uv, curved):
+    """shaders/interpolation.glsl quad_field on coefficients c (T, 3) at (u, v) clamped."""
+    u, v = np.clip(uv[:, :1], 0, 1), np.clip(uv[:, 1:], 0, 1)
+    if not curved:
+        return c[0] + u * (c[1] + v * c[3]) + v * c[2]
+    return c[0] + u * (c[1] + v * c[3] + u * (c[4] + v * c[6])) + v * (c[2] + v * (c[5] + u * c[7]))
+
+
+def _trapezoid_at(corners, slopes, uv, curved):
+    """phong.frag's trapezoid field from one trapezoid's corner arrays (4, W), interpolated
+    at the points of (u, v) (the bilinear map of its corners) as the rasterizer does."""
+    p = corners[:, :3]
+    at = _affine_at(corners[:, 3:], quad_planes(p[None])[0], _to_plane(_bilinear(p[:, :2], uv), p))
+    ratio, smooth = at[:, :3], at[:, 3:].reshape(len(uv), -1, 3)
+    s = None if slopes is None else slopes.reshape(-1, 3)
+    if not curved:
+        return _glsl_trapezoid_field(ratio, smooth[:, 0], smooth[:, 1], slopes=s)
+    x, y = corners[0, 15:21].reshape(2, 3)
+    return _glsl_trapezoid_field(ratio, smooth[:, 0], smooth[:, 1], smooth[:, 2], x, y, slopes=s)
 
 
 @pytest.mark.parametrize("mode", ["linear", "quadratic", "pn"])

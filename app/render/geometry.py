@@ -165,12 +165,31 @@ class ShadingGeometry:
             (3), the quad's constants (k2, j2, 1 / k2, 1 / j2) (4)
             (:func:`convex_quad_coefficients`), and the T = 8 coefficients of the field as
             a polynomial in (u, v) (4 in mode linear; :func:`quad_field_coefficients`).
-        TRAPEZOID : (4 Q, 7 + 3 T) convex quads with two opposite sides parallel: position,
-            (-j0, j1, -k0) at this corner, or (-k0, k1, -j0) where k2 is the zero one, and
-            whether it is (1), and the field's coefficients as for CONVEX."""
+        TRAPEZOID : (4 Q, 21) convex quads with two opposite sides parallel
+            (shaders/phong_trapezoid.vert; :func:`trapezoid_terms`): position, (num, den, t)
+            at this corner, A, P, Q at this corner and X, Y (the quad's); (4 Q, 12) in mode
+            linear: position, (num, den, t), A, P. Their slopes in t are
+            :meth:`trapezoid_slopes`."""
         curved = mode if mode in ("quadratic", "pn") else None
+        if int(kind) == TRAPEZOID:
+            return self._trapezoid_arrays(curved)[0]
         key = ("quad corners", curved, int(kind))
         return self._cached(key, lambda: _quad_corner_arrays(self._p, self._n, self._quad_corners, curved, int(kind)))
+
+    def trapezoid_slopes(self, mode: str) -> np.ndarray:
+        """(4 Q, 9) float32 per corner of the trapezoids of :meth:`quad_corner_arrays`, in
+        the same order: the slopes dA, dP, dQ of A, P, Q in t, the quad's ((4 Q, 6), dA and
+        dP, in mode linear); read only by a multisampled target's program (a separate
+        buffer, so that one sample's vertices stay narrow)."""
+        return self._trapezoid_arrays(mode if mode in ("quadratic", "pn") else None)[1]
+
+    def _trapezoid_arrays(self, curved):
+        def make():
+            both = _quad_corner_arrays(self._p, self._n, self._quad_corners, curved, TRAPEZOID)
+            w = 21 if curved is not None else 12
+            return np.ascontiguousarray(both[:, :w]), np.ascontiguousarray(both[:, w:])
+
+        return self._cached(("trapezoids", curved), make)
 
     @property
     def scale(self) -> float:
@@ -397,7 +416,7 @@ def quad_field_coefficients(n: np.ndarray, b: np.ndarray | None) -> np.ndarray:
 
 def _quad_corner_arrays(p, n, quads, mode, kind) -> np.ndarray:
     terms = 3 * (8 if mode is not None else 4)
-    width = {GENERAL: 35, CONVEX: 10 + terms, TRAPEZOID: 7 + terms}[kind]
+    width = {GENERAL: 35, CONVEX: 10 + terms, TRAPEZOID: 30 if mode is not None else 18}[kind]
     parts = []
     for lo in range(0, len(quads), CHUNK):
         c = quads[lo : lo + CHUNK]
@@ -427,16 +446,49 @@ def _quad_corner_arrays(p, n, quads, mode, kind) -> np.ndarray:
                 with np.errstate(divide="ignore"):  # 1e30 for 1 / 0, the reference's parallelogram
                     recip = np.where(np.abs(k2j2) >= PARALLEL, 1.0 / k2j2, RECIPROCAL_OF_ZERO)
                 o[..., 8:10] = recip[:, None]
-            else:  # j2 = 0: u = -j0 / j1, v = -k0; k2 = 0: v = -k0 / k1, u = -j0
-                swapped = np.abs(k2j2[:, 1]) > np.abs(k2j2[:, 0])  # k2 the smaller: v the ratio
-                k0, k1, j0 = k[..., 0], k[..., 1], k[..., 2]
-                ratio = np.where(swapped[:, None], -k0, -j0), np.where(swapped[:, None], k1, 2.0 - k1)
-                o[..., 3], o[..., 4] = ratio
-                o[..., 5] = np.where(swapped[:, None], -j0, -k0)
-                o[..., 6] = swapped[:, None]
-            o[..., width - terms :] = quad_field_coefficients(nq, b).reshape(len(pq), 1, terms)
+                o[..., width - terms :] = quad_field_coefficients(nq, b).reshape(len(pq), 1, terms)
+            else:
+                ratio, smooth, flat = trapezoid_terms(k, k2j2, quad_field_coefficients(nq, b))
+                o[..., 3:6] = ratio
+                w = 6 + 3 * smooth.shape[2]
+                o[..., 6:w] = smooth.reshape(len(pq), 4, w - 6)
+                o[..., w:] = flat.reshape(len(pq), 1, width - w)
         parts.append(o.reshape(-1, width))
     return np.concatenate(parts) if parts else np.zeros((0, width), dtype=np.float32)
+
+
+#: The field's coefficients c0..c7 (quad_field_coefficients) with u and v exchanged.
+_SWAP_UV = (0, 2, 1, 3, 5, 4, 7, 6)
+
+
+def trapezoid_terms(k: np.ndarray, k2j2: np.ndarray, c: np.ndarray):
+    """A trapezoid's field in the form shaders/phong_trapezoid.vert draws, from the map's
+    corner coefficients k (M, 4, 3) and k2j2 (M, 2) (:func:`convex_quad_coefficients`) and
+    the field's coefficients c (M, T, 3) (:func:`quad_field_coefficients`, T = 8 or 4).
+
+    Where j2 is the smaller (sides 01 and 32 parallel), u = r = num / den with num = -j0,
+    den = j1 = 2 - k1 and v = t = -k0; where k2 is (sides 03 and 12 parallel), v = -k0 / k1
+    and u = -j0, and c is relabelled with u and v exchanged, so that in both
+        N = c0 + r c1 + t c2 + r t c3 + r^2 c4 + t^2 c5 + r^2 t c6 + r t^2 c7
+          = A + t^2 X + r (P + t^2 Y + r Q),  A = c0 + t c2, P = c1 + t c3, Q = c4 + t c6,
+    X = c5, Y = c7 (linear: A + r P). A, P, Q are affine in t, so in the point; their slopes
+    in t, dA = c2, dP = c3, dQ = c6, move them to the clamped t where a pixel centre lies
+    outside the quad (MSAA), as the reference clamps (u, v).
+
+    Returns (ratio (M, 4, 3): num, den, t at each corner; smooth (M, 4, S, 3): A, P (and Q)
+    at each corner; flat (M, F, 3): X, Y (curved), dA, dP (and dQ); S = 3 and F = 5 in a
+    curved mode, S = 2 and F = 2 linear)."""
+    swapped = np.abs(k2j2[:, 1]) > np.abs(k2j2[:, 0])  # k2 the smaller: v the ratio
+    k0, k1, j0 = k[..., 0], k[..., 1], k[..., 2]
+    sw = swapped[:, None]
+    ratio = np.stack([np.where(sw, -k0, -j0), np.where(sw, k1, 2.0 - k1), np.where(sw, -j0, -k0)], axis=-1)
+    c = np.where(swapped[:, None, None], c[:, list(_SWAP_UV[: c.shape[1]])], c)
+    t = ratio[..., 2:3]  # (M, 4, 1)
+    curved = c.shape[1] == 8
+    base, slope = [0, 1, 4][: 2 + curved], [2, 3, 6][: 2 + curved]
+    smooth = c[:, None, base] + t[..., None] * c[:, None, slope]  # (M, 4, S, 3)
+    flat = c[:, ([5, 7] if curved else []) + slope]
+    return ratio, smooth, flat
 
 
 def edge_bulges_along(p0, p1, n0, n1, mode) -> np.ndarray:

@@ -78,6 +78,8 @@ class Scene:
             g = self.geometry
             if isinstance(key, tuple) and key[0] == "quad corners":  # ("quad corners", mode, kind)
                 data = g.quad_corner_arrays(key[1], key[2])
+            elif isinstance(key, tuple) and key[0] == "trapezoid slopes":  # ("trapezoid slopes", mode)
+                data = g.trapezoid_slopes(key[1])
             elif isinstance(key, tuple):  # ("linear" or "curved", mode, linear_below)
                 linear, curved = g.corner_arrays(key[1], key[2])
                 data = linear if key[0] == "linear" else curved
@@ -93,9 +95,13 @@ class Scene:
         if key not in self._vaos:
             if isinstance(primitive, tuple) and primitive[0] == "quad corners":
                 buf = self.buffer(primitive)
-                if primitive[2]:  # convex quads and trapezoids (shaders/phong_quad_convex.vert)
-                    names, sizes = ["in_position", "in_k", "in_k2"], [3, 3, 4 if primitive[2] == CONVEX else 1]
-                    names += [f"in_c{k}" for k in range(8 if primitive[1] in CURVED_MODES else 4)]
+                curved = primitive[1] in CURVED_MODES
+                if primitive[2] == TRAPEZOID:  # shaders/phong_trapezoid.vert
+                    names = ["in_position", "in_ratio", "in_a", "in_p"] + ["in_q", "in_x", "in_y"] * curved
+                    sizes = []
+                elif primitive[2] == CONVEX:  # shaders/phong_quad_convex.vert
+                    names, sizes = ["in_position", "in_k", "in_k2"], [3, 3, 4]
+                    names += [f"in_c{k}" for k in range(8 if curved else 4)]
                 else:
                     names, sizes = ["in_position", "in_plane", "in_q12", "in_q3"], [3, 2, 4, 2]
                     names += [f"in_n{k}" for k in range(4)] + [f"in_b{k}" for k in range(4)]
@@ -106,6 +112,12 @@ class Scene:
                 ibo = self.ctx.buffer(index.tobytes())
                 self._buffers[("index", primitive)] = ibo
                 content = [(buf, layout, *[n for n in names if n in prog])]
+                if "in_da" in prog:  # a multisampled target's trapezoids: the slopes, their own buffer
+                    slopes = ["in_da", "in_dp"] + ["in_dq"] * curved
+                    buf = self.buffer(("trapezoid slopes", primitive[1]))
+                    content.append(
+                        (buf, " ".join("3f" if n in prog else "3x4" for n in slopes), *[n for n in slopes if n in prog])
+                    )
                 self._vaos[key] = prog.ctx.vertex_array(prog, content, index_buffer=ibo, index_element_size=4)
                 return self._vaos[key]
             if isinstance(primitive, tuple):
@@ -183,7 +195,7 @@ def quad_triangle_index(quads: int) -> np.ndarray:
 PRIMITIVE_ARRAYS = {"tri": "triangles", "pair": "pairs", "quad": "quads", "plain": "plain"}
 #: The vertex shader of each kind the corners pipeline draws (with phong.frag).
 CORNER_SHADERS = {"corner": "phong_corner.vert", "quad corner": "phong_quad_corner.vert",
-                  "convex quad": "phong_quad_convex.vert", "trapezoid": "phong_quad_convex.vert"}  # fmt: skip
+                  "convex quad": "phong_quad_convex.vert", "trapezoid": "phong_trapezoid.vert"}  # fmt: skip
 
 
 class Renderer:
@@ -224,11 +236,22 @@ class Renderer:
         self._targets = {}
         self._windows = {}  # window targets (render_to's rect), oldest first: WINDOW_TARGETS at most
 
-    def program(self, primitive: str, mode: str, aovs: tuple[str, ...] = AOVS, extra: dict | None = None):
+    def program(
+        self,
+        primitive: str,
+        mode: str,
+        aovs: tuple[str, ...] = AOVS,
+        extra: dict | None = None,
+        multisampled: bool = False,
+    ):
         """The program drawing ``primitive`` ("tri", "pair", "quad" or "plain") in ``mode``,
         writing ``aovs`` to attachments 0, 1, ... in that order; ``extra``: more defines
-        (a Material's TEXTURED, ENVIRONMENT)."""
+        (a Material's TEXTURED, ENVIRONMENT). ``multisampled``: for a target with more than
+        one sample, where a pixel's centre can lie outside the primitive it shades (only
+        the trapezoids' programs differ: shaders/phong_trapezoid.vert)."""
         extra = extra or {}
+        if primitive == "trapezoid" and multisampled:
+            extra = {**extra, "MULTISAMPLED": "1"}
         key = (primitive, mode if primitive != "plain" else "linear", self.occluded, aovs, tuple(sorted(extra.items())))
         if key not in self._programs:
             outputs = {f"OUT_{name.upper()}": str(i) for i, name in enumerate(aovs)}
@@ -244,6 +267,7 @@ class Renderer:
                     defines["QUAD_TRAPEZOID"] = "1"
                 if self.occluded == "linear":
                     defines["OCCLUDED_LINEAR"] = "1"
+                defines.update(extra)
                 vert = CORNER_SHADERS[primitive]
                 prog = program(self.ctx, vert, "phong.frag", defines=defines)
             else:
@@ -392,6 +416,7 @@ class Renderer:
                 draws.append((kind, ("quad corners", mode, k), mode))
         else:
             draws = [(k, k, mode) for k in ("tri", "pair", "quad")]
+        multisampled = ctx.fbo is ctx.screen or ctx.fbo.samples > 1  # the bound target's
         side = scene.geometry.hidden_side() if self.cull_hidden and sees_from_outside(camera) else None
         if side is not None:
             ctx.enable(moderngl.CULL_FACE)
@@ -400,7 +425,7 @@ class Renderer:
             for kind, buffer, draw_mode in draws:
                 if scene.buffer(buffer) is None:
                     continue
-                prog = self.program(kind, draw_mode, aovs, extra)
+                prog = self.program(kind, draw_mode, aovs, extra, multisampled)
                 set_uniforms(prog, uniforms)
                 vao = scene.vertex_array(buffer, prog)
                 vao.render(moderngl.LINES_ADJACENCY if kind in ("pair", "quad") else moderngl.TRIANGLES)
