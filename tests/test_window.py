@@ -51,13 +51,19 @@ def test_window_targets_round_up_and_only_the_last_few_are_kept(renderer):
         release_target(t)
 
 
+@pytest.mark.parametrize("threads", [1, 3])
 @pytest.mark.parametrize(
     "background", [(0.0, 0.0, 0.0, 0.0), (0.2, 0.5, 0.9, 1.0), (1.0, 0.3, 0.0, 0.4), (0.3, 0.3, 0.3, 0.0)]
 )
-def test_compose8_is_unpremultiply8_placed_in_the_frame(background):
+def test_compose8_is_unpremultiply8_placed_in_the_frame(background, threads, monkeypatch):
     """The compiled pass against the literal numpy one, value for value: every alpha class
     (0, 255, between), regions at the frame's corners and edges, a frame the region fills,
-    an empty region."""
+    an empty region; in one band of rows, and in three on threads (each band's rows above,
+    across and below the region)."""
+    from app.render import pixels8
+
+    monkeypatch.setattr(pixels8, "COMPOSE_THREADS", threads)
+    monkeypatch.setattr(pixels8, "PARALLEL_PIXELS", 1)
     rng = np.random.default_rng(7)
     bg8 = background8(background)
     for (rh, rw), x0, top, (h, w) in [((7, 5), 2, 3, (13, 11)), ((1, 1), 0, 0, (1, 1)), ((40, 30), 0, 0, (40, 30)),

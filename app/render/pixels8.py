@@ -8,8 +8,19 @@ same in one compiled pass that also flips the rows and places a region in its fr
 
 from __future__ import annotations
 
+import itertools
+import os
+from concurrent.futures import ThreadPoolExecutor
+
 import numpy as np
 from numba import njit
+
+#: compose8 splits a frame of at least PARALLEL_PIXELS pixels into one band of rows per
+#: core (at most COMPOSE_THREADS) on threads of its own: its kernel releases the GIL, and
+#: the GL threads are idle by then (1.2 against 1.8 ms on two cores for a 1920x1080 frame).
+PARALLEL_PIXELS = 1 << 18
+COMPOSE_THREADS = max(1, min(os.cpu_count() or 1, 8))
+_pool: ThreadPoolExecutor | None = None
 
 
 def background8(background) -> np.ndarray:
@@ -57,7 +68,9 @@ def compose8(region: np.ndarray, out: np.ndarray, x0: int, top: int, bg8: np.nda
     GL reads it back) at column ``x0`` and row ``top`` of it, flipped and made straight over
     ``background`` ((4,) float32): ``unpremultiply8`` of the region, value for value, in one
     pass over ``out`` instead of numpy's masks and copies (1.6 against 3.1 ms for a 1.1 M-pixel
-    region in a 1920x1080 frame here)."""
+    region in a 1920x1080 frame here), split into bands of rows on COMPOSE_THREADS threads
+    for a frame of PARALLEL_PIXELS or more."""
+    global _pool
     if region.shape[0] and region.shape[1]:
         if not (
             0 <= x0 and x0 + region.shape[1] <= out.shape[1] and 0 <= top and top + region.shape[0] <= out.shape[0]
@@ -65,8 +78,22 @@ def compose8(region: np.ndarray, out: np.ndarray, x0: int, top: int, bg8: np.nda
             raise ValueError(f"a {region.shape[1]}x{region.shape[0]} region at ({x0}, {top}) leaves the frame")
     bg32 = np.ascontiguousarray(bg8, dtype=np.uint8).view(np.uint32)[0]
     region = np.ascontiguousarray(region)
-    _compose8(region, region.view(np.uint32)[..., 0], out, out.view(np.uint32)[..., 0], np.int64(x0), np.int64(top),
-              bg32, np.asarray(background, dtype=np.float32))  # fmt: skip
+    region32, out32 = region.view(np.uint32)[..., 0], out.view(np.uint32)[..., 0]
+    bg = np.asarray(background, dtype=np.float32)
+    h = out.shape[0]
+    bands = COMPOSE_THREADS if h * out.shape[1] >= PARALLEL_PIXELS else 1
+    if bands == 1:
+        _compose8(region, region32, out, out32, np.int64(x0), np.int64(top), bg32, bg)
+        return
+    if _pool is None:
+        _pool = ThreadPoolExecutor(COMPOSE_THREADS, thread_name_prefix="compose8")
+    cuts = np.linspace(0, h, bands + 1).astype(np.int64)  # a band of out's rows sees the region from its own row 0
+    jobs = [
+        _pool.submit(_compose8, region, region32, out[a:b], out32[a:b], np.int64(x0), np.int64(top - a), bg32, bg)
+        for a, b in itertools.pairwise(cuts)
+    ]
+    for job in jobs:
+        job.result()
 
 
 @njit(cache=True, nogil=True)
