@@ -1,6 +1,7 @@
-"""Window targets: ``render`` and ``render_beauty8`` draw only the pixels the bounding sphere
-can cover, into a framebuffer that size with the viewport moved (``Renderer.window_target``,
-``embed_frame``), and ``compose8`` places the 8-bit region in its frame."""
+"""Window targets: ``render`` and ``render_beauty8`` draw only the pixels the mesh can cover
+(its bounding sphere's, cut to its bounding box's: ``window_rect``), into a framebuffer that
+size with the viewport moved (``Renderer.window_target``, ``embed_frame``), and ``compose8``
+places the 8-bit region in its frame."""
 
 import numpy as np
 import pytest
@@ -13,6 +14,45 @@ from app.render.geometry import shading_geometry
 from app.render.lights import Rig
 from app.render.pixels8 import background8, compose8, unpremultiply8
 from app.render.renderer import screen_rect
+
+
+@pytest.mark.parametrize("name", ["spot.obj", "teapot.stl", "suzanne.obj"])
+def test_the_window_holds_every_vertex_and_the_box_cuts_the_spheres_rect(name):
+    """``window_rect`` contains the pixel of every vertex in front of the eye, from views
+    around, above, aimed off the centre, zoomed in past the frame's edges, orthographic;
+    it lies within the sphere's ``screen_rect`` (aligned down), and for these meshes, which
+    are not round, the box cuts it at the benchmark's view. Where a box corner is behind the
+    eye's plane ``box_rect`` gives no bound (the sphere's stands, or none)."""
+    from app.render.renderer import WINDOW_ALIGN, box_rect, window_rect
+
+    mesh = load_mesh(REAL_MESHES / name)
+    r = compute_normals(mesh)
+    g = shading_geometry(mesh, r.corner_normal, r.face_sign)
+    size = (320, 180)
+    p = np.column_stack([g._p.astype(np.float64), np.ones(len(g._p))])
+    views = [((30, 20), 1.0, "perspective", (0, 0, 0)), ((200, -60), 2.5, "perspective", (0, 0, 0)),
+             ((10, 80), 1.5, "orthographic", (0, 0, 0)), ((120, 5), 0.7, "perspective", (0.4, -0.3, 0.2)),
+             ((300, 40), 2.0, "perspective", (0.5, 0.5, 0.0)),
+             ((75, -20), 3.0, "orthographic", (0.2, 0.0, 0.6))]  # fmt: skip
+    for view, zoom, projection, aim in views:
+        camera = orbit(g.centre + np.array(aim) * g.radius, g.radius, *view, size[0] / size[1], zoom=zoom,
+                       projection=projection)  # fmt: skip
+        cam = g.object_camera(camera)
+        rect, sphere = window_rect(g, camera, size), screen_rect(cam, size)
+        x0, y0, x1, y1 = rect
+        assert x0 % WINDOW_ALIGN == 0 and y0 % WINDOW_ALIGN == 0
+        assert sphere[0] - WINDOW_ALIGN < x0 and sphere[1] - WINDOW_ALIGN < y0 and x1 <= sphere[2] and y1 <= sphere[3]
+        clip = p @ cam.view_projection.T
+        px = (clip[:, :2] / clip[:, 3:] + 1) / 2 * size
+        seen = (clip[:, 3] > 0) & (px >= 0).all(axis=1) & (px < size).all(axis=1)
+        assert seen.sum() > 100
+        assert (px[seen, 0] >= x0).all() and (px[seen, 0] < x1).all()
+        assert (px[seen, 1] >= y0).all() and (px[seen, 1] < y1).all()
+        if view == (30, 20) and zoom == 1.0:
+            assert (x1 - x0) * (y1 - y0) < 0.92 * (sphere[2] - sphere[0]) * (sphere[3] - sphere[1])
+    inside = orbit(g.centre, g.radius, 30, 20, size[0] / size[1], zoom=8.0)  # the eye within the box
+    cam = g.object_camera(inside)
+    assert np.linalg.norm(cam.eye) < 1 and box_rect(cam, size, *g.box) is None
 
 
 def test_window_targets_round_up_and_only_the_last_few_are_kept(renderer):

@@ -96,6 +96,16 @@ class ShadingGeometry:
         q = self._quad_corners
         return np.concatenate([self._tri, q[:, [0, 1, 2]], q[:, [0, 2, 3]]]) if len(q) else self._tri
 
+    @property
+    def box(self) -> tuple[np.ndarray, np.ndarray] | None:
+        """(lo (3,), hi (3,)) float64: the object-space bounding box of the drawn corners'
+        positions (as drawn, float32), or None where there are none."""
+        if not len(self._p):
+            return None
+        return self._cached(
+            "box", lambda: (self._p.min(axis=0).astype(np.float64), self._p.max(axis=0).astype(np.float64))
+        )
+
     def hidden_side(self) -> str | None:
         """The side ("back" or "front") of the drawn triangles that no eye outside the bounding
         sphere can see, or None where both can be seen (:func:`hidden_side`)."""

@@ -566,7 +566,7 @@ class Renderer:
         straight alpha over the background, top row first.
 
         Drawn into an RGBA8 window target (what an 8-bit file keeps; ``render`` keeps half
-        floats) of the pixels the bounding sphere can cover (``window_rect``), resolved on
+        floats) of the pixels the mesh can cover (``window_rect``), resolved on
         the GPU, read back and placed in the frame, un-premultiplied and composited in 8
         bits, in one compiled pass (``compose8``), the rest of the frame the background, so
         the read-back allocates about two bytes per pixel per channel, not the float path's
@@ -581,9 +581,10 @@ class Renderer:
         rig = rig or Rig()
         self.check_geometry(geometry, mode)
         w, h = size
-        # Only the pixels the bounding sphere can cover are cleared, drawn, resolved, read
-        # and un-premultiplied (a sphere framed in 16:9 leaves 44% of the frame out); the
-        # rest is the background. The curved geometry's patches may bulge past the sphere.
+        # Only the pixels the mesh can cover (its bounding sphere's and box's) are cleared,
+        # drawn, resolved, read and un-premultiplied (a sphere framed in 16:9 leaves 44% of
+        # the frame out); the rest is the background. The curved geometry's patches may
+        # bulge past both.
         rect = window_rect(scene.geometry, camera, size) if geometry == "flat" else None
         resolve = self.render_to(
             scene, camera, mode, size, rig, samples, pipeline, aovs=("beauty",), formats=("f1",), geometry=geometry,
@@ -683,15 +684,49 @@ class Renderer:
 
 
 def window_rect(geometry: ShadingGeometry, camera: Camera, size: tuple[int, int]) -> tuple[int, int, int, int] | None:
-    """``screen_rect`` of the geometry's bounding sphere with its lower left corner moved
-    down to a multiple of WINDOW_ALIGN pixels: a window target's 2x2 pixel quads, whose
-    differences give the shaders' derivatives (a texture's or an environment map's level of
-    detail), then fall on the whole frame's."""
-    rect = screen_rect(geometry.object_camera(camera), size)
-    if rect is None:
+    """The window pixels the geometry can cover: ``screen_rect`` of its bounding sphere cut
+    to ``box_rect`` of its bounding box (a long or flat mesh covers far less than its
+    sphere: at the benchmark's view Spot's box cuts its sphere's rect by 23%, the teapot's by 14%), with its
+    lower left corner moved down to a multiple of WINDOW_ALIGN pixels: a window target's 2x2
+    pixel quads, whose differences give the shaders' derivatives (a texture's or an
+    environment map's level of detail), then fall on the whole frame's. None where neither
+    bounds the pixels (both reach the eye's plane)."""
+    cam = geometry.object_camera(camera)
+    rects = [screen_rect(cam, size)]
+    if geometry.box is not None:
+        rects.append(box_rect(cam, size, *geometry.box))
+    rects = [r for r in rects if r is not None]
+    if not rects:
         return None
-    x0, y0, x1, y1 = rect
+    x0, y0 = max(r[0] for r in rects), max(r[1] for r in rects)
+    x1, y1 = min(r[2] for r in rects), min(r[3] for r in rects)
+    if x0 >= x1 or y0 >= y1:  # both bound the mesh's pixels: it covers none, any window will do
+        x0, y0, x1, y1 = rects[0]
     return x0 - x0 % WINDOW_ALIGN, y0 - y0 % WINDOW_ALIGN, x1, y1
+
+
+def box_rect(camera: Camera, size: tuple[int, int], lo: np.ndarray, hi: np.ndarray) -> tuple[int, int, int, int] | None:
+    """(x0, y0, x1, y1) as ``screen_rect``: the window pixels the box [lo, hi] can cover,
+    the hull of its eight corners' projections (the projection of a convex body in front of
+    the eye is the hull of its points'), two pixels spare and a margin of 1e-6 of the box
+    for float32. None where a corner is not in front of the eye's plane, or no pixel."""
+    w, h = size
+    pad = 1e-6 * max(float(np.max(hi - lo)), 1.0)
+    corners = np.array(np.meshgrid(*zip(lo - pad, hi + pad, strict=True), indexing="ij")).reshape(3, 8).T
+    clip = np.column_stack([corners, np.ones(8)]) @ camera.view_projection.T
+    if not (clip[:, 3] > 1e-9).all():
+        return None
+    ndc = clip[:, :2] / clip[:, 3:]
+    spans = []
+    for axis, pixels in ((0, w), (1, h)):
+        lo_px, hi_px = (ndc[:, axis].min() + 1) / 2 * pixels, (ndc[:, axis].max() + 1) / 2 * pixels
+        if not (np.isfinite(lo_px) and np.isfinite(hi_px)):
+            return None
+        spans.append((max(int(np.floor(lo_px)) - 2, 0), min(int(np.ceil(hi_px)) + 2, pixels)))
+    (x0, x1), (y0, y1) = spans
+    if x0 >= x1 or y0 >= y1:
+        return None
+    return x0, y0, x1, y1
 
 
 def screen_rect(camera: Camera, size: tuple[int, int], radius: float = 1.001) -> tuple[int, int, int, int] | None:
