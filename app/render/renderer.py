@@ -685,12 +685,12 @@ class Renderer:
 
 def window_rect(geometry: ShadingGeometry, camera: Camera, size: tuple[int, int]) -> tuple[int, int, int, int] | None:
     """The window pixels the geometry can cover: ``screen_rect`` of its bounding sphere cut
-    to ``box_rect`` of its bounding box (a long or flat mesh covers far less than its
-    sphere: at the benchmark's view Spot's box cuts its sphere's rect by 23%, the teapot's by 14%), with its
-    lower left corner moved down to a multiple of WINDOW_ALIGN pixels: a window target's 2x2
-    pixel quads, whose differences give the shaders' derivatives (a texture's or an
-    environment map's level of detail), then fall on the whole frame's. None where neither
-    bounds the pixels (both reach the eye's plane)."""
+    to ``box_rect`` of its bounding box (a long or flat mesh covers less than its sphere: at
+    the benchmark's view Spot's box cuts its sphere's rect by 23%, the teapot's by 14%),
+    with its lower left corner moved down to a multiple of WINDOW_ALIGN pixels: a window
+    target's 2x2 pixel quads, whose differences give the shaders' derivatives (a texture's
+    or an environment map's level of detail), then fall on the whole frame's. None where
+    neither bounds the pixels (both reach the eye's plane)."""
     cam = geometry.object_camera(camera)
     rects = [screen_rect(cam, size)]
     if geometry.box is not None:
