@@ -271,6 +271,18 @@ def _to_plane(x, p):
     return (x - p[0, :2]) @ a
 
 
+def _random_trapezoids(rng, m, heights, widths, offsets, parallel):
+    """(m, 4, 3) trapezoids in the plane z = 0, counter-clockwise: sides 01 and 32 parallel
+    (heights, the two widths and the top side's offset drawn from those ranges), or, with
+    ``parallel`` "03-12", the same corners relabelled so that 30 and 12 are."""
+    h, a, b, off = rng.uniform(*heights, m), rng.uniform(*widths, m), rng.uniform(*widths, m), rng.uniform(*offsets, m)
+    q = np.zeros((m, 4, 3))
+    q[:, 1, 0] = a
+    q[:, 2, :2] = np.column_stack([off + b, h])
+    q[:, 3, :2] = np.column_stack([off, h])
+    return q[:, [3, 0, 1, 2]] if parallel == "03-12" else q
+
+
 @pytest.mark.parametrize("parallel", ["01-32", "03-12"])
 def test_trapezoids_take_one_division_and_stay_within_4e5_of_the_map(parallel):
     """Quads with two opposite sides parallel up to float32's rounding (their k2 or j2 up
@@ -279,13 +291,7 @@ def test_trapezoids_take_one_division_and_stay_within_4e5_of_the_map(parallel):
     further from parallel is not a trapezoid."""
     rng = np.random.default_rng(5)
     m = 300
-    h, a, b, off = rng.uniform(0.2, 2, m), rng.uniform(0.3, 2, m), rng.uniform(0.3, 2, m), rng.uniform(-0.5, 0.5, m)
-    q = np.zeros((m, 4, 3))
-    q[:, 1, 0] = a
-    q[:, 2, :2] = np.column_stack([off + b, h])
-    q[:, 3, :2] = np.column_stack([off, h])
-    if parallel == "03-12":
-        q = q[:, [3, 0, 1, 2]]  # the parallel sides become 30 and 12 (corner order kept CCW)
+    q = _random_trapezoids(rng, m, (0.2, 2), (0.3, 2), (-0.5, 0.5), parallel)
     q[:, 2, :2] += rng.uniform(-1, 1, (m, 2)) * np.geomspace(1e-8, 1e-4, m)[:, None]
     plane = quad_planes(q)
     kind = quad_kinds(plane)
@@ -319,13 +325,7 @@ def test_the_trapezoid_arrays_give_the_quad_field_inside_and_the_clamped_field_b
 
     rng = np.random.default_rng(8)
     m = 60
-    h, a, b, off = rng.uniform(0.5, 2, m), rng.uniform(0.5, 2, m), rng.uniform(0.5, 2, m), rng.uniform(-0.3, 0.3, m)
-    quads = np.zeros((m, 4, 3))
-    quads[:, 1, 0] = a
-    quads[:, 2, :2] = np.column_stack([off + b, h])
-    quads[:, 3, :2] = np.column_stack([off, h])
-    if parallel == "03-12":
-        quads = quads[:, [3, 0, 1, 2]]
+    quads = _random_trapezoids(rng, m, (0.5, 2), (0.5, 2), (-0.3, 0.3), parallel)
     mesh = PolygonMesh.from_faces(quads.reshape(-1, 3), np.arange(4 * m).reshape(-1, 4))
     n = unit(np.array([0.0, 0.0, 1.0]) + 0.4 * rng.normal(size=(mesh.n_corners, 3)))
     g = shading_geometry(mesh, n, pairs=False)
