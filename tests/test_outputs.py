@@ -176,3 +176,63 @@ def test_atomic_output_keeps_the_old_file_on_error(tmp_path):
         raise ValueError("the writer failed")
     assert target.read_text() == "old" and leftovers(tmp_path) == []
     assert np.array_equal(sorted(p.name for p in tmp_path.iterdir()), ["t.txt"])
+
+
+@pytest.mark.parametrize("ext", [".png", ".exr"])
+def test_an_image_cut_short_by_a_full_disk_is_an_error_and_the_old_file_is_kept(tmp_path, ext):
+    """A write that stops short (here a file size limit, as a full disk does: the system
+    refuses the bytes past it) is a PhongError naming the target, not the temporary file;
+    the old image stays and nothing is left beside it. OpenImageIO's PNG writer logs a
+    short write but returns success; a cut-off PNG had replaced the target with exit 0."""
+    import resource
+
+    from app.errors import PhongError
+    from app.render.images import read_image, write_image
+
+    target = tmp_path / f"image{ext}"
+    old = np.full((4, 4, 4), 0.5, dtype=np.float32)
+    write_image(target, old)
+    before = digest(target)
+    pixels = np.random.default_rng(0).random((400, 500, 4)).astype(np.float32)  # incompressible
+    soft, hard = resource.getrlimit(resource.RLIMIT_FSIZE)
+    handler = signal.signal(signal.SIGXFSZ, signal.SIG_IGN)  # the write fails with EFBIG instead
+    resource.setrlimit(resource.RLIMIT_FSIZE, (20000, hard))
+    try:
+        with pytest.raises(PhongError) as err:
+            write_image(target, pixels)
+    finally:
+        resource.setrlimit(resource.RLIMIT_FSIZE, (soft, hard))
+        signal.signal(signal.SIGXFSZ, handler)
+    message = str(err.value)
+    assert message.startswith(f"{target}: cannot write") and "\n" not in message
+    assert f".{target.name}." not in message  # the temporary file is not named
+    assert digest(target) == before and leftovers(tmp_path) == []
+    np.testing.assert_allclose(read_image(target), old, atol=1 / 255)
+
+
+def test_an_output_through_a_symbolic_link_replaces_the_file_and_keeps_the_link(tmp_path):
+    real = tmp_path / "real.png"
+    run("render", CUBE, "-o", real, "--size", "40x30")
+    link = tmp_path / "link.png"
+    link.symlink_to(real)
+    before = digest(real)
+    p = run("render", CUBE, "-o", link, "--size", "64x48")
+    assert p.returncode == 0, p.stderr
+    assert link.is_symlink() and link.resolve() == real and digest(real) != before
+    assert leftovers(tmp_path) == []
+
+
+@pytest.mark.parametrize("special", ["fifo", "device"])
+def test_an_output_that_is_a_device_or_a_pipe_is_refused(tmp_path, special):
+    """A rename would replace the device node or the pipe itself (as root, even /dev/null):
+    refused before the work, as an unwritable place is."""
+    import os
+
+    if special == "fifo":
+        target = tmp_path / "pipe.png"
+        os.mkfifo(target)
+    else:
+        target = tmp_path / "null.png"
+        target.symlink_to("/dev/null")
+    one_line_error(run("render", CUBE, "-o", target, "--size", "40x30"), "not a regular file")
+    assert target.is_fifo() if special == "fifo" else target.resolve().is_char_device()

@@ -52,7 +52,8 @@ def _name_max(folder: Path) -> int:
 
 def check_writable(path: str | os.PathLike, what: str = "output") -> Path:
     """Raise PhongError unless a file could be created at ``path``: the folder exists and
-    takes new files, no folder stands at ``path``, and its name fits the file system."""
+    takes new files, no folder, device or pipe stands at ``path`` (through a link too), and
+    its name fits the file system."""
     path = Path(path)
     folder = _folder(path)
     name_bytes = len(os.fsencode(path.name))
@@ -65,6 +66,8 @@ def check_writable(path: str | os.PathLike, what: str = "output") -> Path:
         )
     if os.path.isdir(path):
         raise PhongError(f"{path}: cannot write the {what}: it is a folder, expected a file name")
+    if os.path.exists(path) and not os.path.isfile(path):  # a rename would replace the node itself
+        raise PhongError(f"{path}: cannot write the {what}: it is not a regular file (a device or a pipe)")
     try:  # the one reliable test of "may I create a file here" (root ignores permission bits)
         fd, probe = tempfile.mkstemp(prefix=".phong-probe.", dir=folder)
     except OSError as exc:
@@ -122,8 +125,14 @@ def atomic_path(path: str | os.PathLike, suffix: str = ".tmp"):
     block ends without an error it replaces ``path``, otherwise it is removed.
 
     ``suffix`` is the temporary file's extension (image writers pick a format by it).
-    Raises PhongError naming ``path`` when it cannot be written.
+    A ``path`` that is a symbolic link is written through: the file it names is replaced,
+    the link kept. Raises PhongError naming ``path`` when it cannot be written
+    (:func:`check_writable`: a device such as /dev/full or a pipe is refused, which a
+    rename would replace).
     """
+    path = Path(path)
+    if path.is_symlink():
+        path = Path(os.path.realpath(path))
     path = check_writable(path)
     folder = _folder(path)
     try:

@@ -35,12 +35,29 @@ def write_image(path: str | Path, pixels: np.ndarray) -> None:
             spec.alpha_channel = 3
             spec.attribute("oiio:UnassociatedAlpha", 1)  # our pixels are straight, as PNG stores them
         if not out or not out.open(tmp, spec):
-            raise PhongError(f"{path}: cannot write: {oiio.geterror() or 'OpenImageIO refused the file'}")
+            raise PhongError(
+                f"{path}: cannot write: {_reason(oiio.geterror(), tmp, path) or 'OpenImageIO refused the file'}"
+            )
         data = np.clip(pixels, 0.0, 1.0) if FORMATS[ext] != "float" and not as_bytes else pixels
         ok = out.write_image(data)
-        out.close()
-        if not ok:
-            raise PhongError(f"{path}: cannot write: {out.geterror()}")
+        # OpenImageIO's PNG writer reports a short write (a full disk, a file size limit) in
+        # its error log but still returns True: the log decides, or a cut-off file would
+        # replace the target with exit status 0
+        error = out.geterror()
+        ok = out.close() and ok
+        error = error or out.geterror()
+        if not ok or error:
+            raise PhongError(f"{path}: cannot write: {_reason(error, tmp, path) or 'OpenImageIO failed'}")
+
+
+def _reason(error: str, tmp: str, path: Path) -> str:
+    """OpenImageIO's error text, first line, naming the target instead of the temporary file
+    (and how many more lines it had)."""
+    lines = [line.strip() for line in error.strip().splitlines() if line.strip()]
+    if not lines:
+        return ""
+    more = f" (and {len(lines) - 1} more like it)" if len(lines) > 1 else ""
+    return lines[0].replace(str(tmp), str(path)) + more
 
 
 def read_image(path: str | Path) -> np.ndarray:
