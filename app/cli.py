@@ -13,7 +13,7 @@ import sys
 import time
 from pathlib import Path
 
-from app.cliargs import add_sharp_corners, degrees, non_negative
+from app.cliargs import add_sharp_corners, degrees, file_name, non_negative
 from app.errors import PhongError
 
 EXIT_ERROR = 2
@@ -58,7 +58,13 @@ def _normals_parser(sub):
         metavar="TOL",
         help="merge vertices closer than TOL before computing (default: none; STL: equal positions)",
     )
-    p.add_argument("--report", default=None, metavar="REPORT.json", help="write the statistics as JSON (default: none)")
+    p.add_argument(
+        "--report",
+        default=None,
+        type=file_name,
+        metavar="REPORT.json",
+        help="write the statistics as JSON (default: none)",
+    )
     p.set_defaults(run=_run_normals)
 
 

@@ -27,6 +27,16 @@ def _checked(value, ok: bool, text: str, expected: str):
     return value
 
 
+def file_name(text: str) -> str:
+    """An output file's name: not empty (which a path reads as the current folder) and not
+    ending in a slash (which a path drops, writing a file where a folder was meant)."""
+    if not text.strip():
+        raise argparse.ArgumentTypeError("an empty name: expected a file name")
+    if text.endswith(("/", "\\")):
+        raise argparse.ArgumentTypeError(f"{text!r} ends in a slash: expected a file name, not a folder")
+    return text
+
+
 def whole(text: str) -> int:
     """An integer."""
     try:

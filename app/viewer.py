@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from app.cliargs import count
+from app.cliargs import count, file_name
 from app.errors import PhongError
 from app.render import MODES
 from app.render.command import add_geometry_argument, add_view_arguments
@@ -60,7 +60,10 @@ def add_parser(sub) -> None:
     p.add_argument("--size", default="960x720", metavar="WxH", help="window size (default 960x720)")
     add_view_arguments(p)
     p.add_argument(
-        "--samples", type=count, default=4, help="MSAA samples: 1, 2, 4, ... up to the renderer's limit (default 4)"
+        "--samples",
+        type=count,
+        default=4,
+        help="MSAA samples: 1, 2, 4, ... up to the renderer's limit (llvmpipe's: 4) (default 4)",
     )
     p.add_argument(
         "--normals",
@@ -78,7 +81,11 @@ def add_parser(sub) -> None:
         "--exit-after", type=count, default=None, metavar="N", help="render N frames, then exit (default: run)"
     )
     p.add_argument(
-        "--screenshot", default=None, metavar="FILE", help="save the last frame to FILE (PNG; default: none)"
+        "--screenshot",
+        default=None,
+        type=file_name,
+        metavar="FILE",
+        help="save the last frame to FILE (PNG; default: none)",
     )
     p.set_defaults(run=run)
 

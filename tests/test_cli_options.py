@@ -20,6 +20,10 @@ from conftest import REAL_MESHES
         (["render", "x.obj", "-o", "y.png", "--edge-tangent", "bent"], "--edge-tangent: invalid choice"),
         (["view", "--edge-tangent", "bent"], "--edge-tangent: invalid choice"),
         (["view", "--exit-after", "0"], "--exit-after: '0': expected a whole number >= 1"),
+        (["render", "x.obj", "-o", ""], "-o/--output: an empty name: expected a file name"),
+        (["render", "x.obj", "-o", "y.png/"], "'y.png/' ends in a slash: expected a file name, not a folder"),
+        (["view", "--screenshot", "shots/"], "--screenshot: 'shots/' ends in a slash"),
+        (["normals", "x.obj", "-o", "y.obj", "--report", ""], "--report: an empty name"),
         ([], "the following arguments are required: COMMAND"),
     ],
 )

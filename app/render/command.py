@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from app.cliargs import add_sharp_corners, count, degrees, positive
+from app.cliargs import add_sharp_corners, count, degrees, file_name, positive
 from app.errors import PhongError
 from app.render import AOVS, MODES
 from app.render.camera import PROJECTIONS, UP_AXES
@@ -23,7 +23,7 @@ def add_parser(sub) -> None:
         "n(s) = n0 + a s + b s^2 with b = 3 ((n0+n1).D / D^2) D.",
     )
     p.add_argument("mesh", metavar="MESH", help="OBJ, OFF, PLY, STL or glTF (.glb, .gltf) file")
-    p.add_argument("-o", "--output", required=True, metavar="OUT", help="image file: .png or .exr")
+    p.add_argument("-o", "--output", required=True, type=file_name, metavar="OUT", help="image file: .png or .exr")
     p.add_argument("--mode", default="quadratic", help=f"shading: {', '.join(MODES)} (default quadratic)")
     p.add_argument("--size", default="800x600", metavar="WxH", help="image size in pixels (default 800x600)")
     add_view_arguments(p)
@@ -52,7 +52,10 @@ def add_parser(sub) -> None:
         "colour as floats, not linear light), or the world-space normal or position (float EXR)",
     )
     p.add_argument(
-        "--samples", type=count, default=4, help="MSAA samples: 1, 2, 4, ... up to the renderer's limit (default 4)"
+        "--samples",
+        type=count,
+        default=4,
+        help="MSAA samples: 1, 2, 4, ... up to the renderer's limit (llvmpipe's: 4) (default 4)",
     )
     p.add_argument(
         "--occluded",
