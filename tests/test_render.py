@@ -285,6 +285,7 @@ def test_bench_render_reports_each_mode_and_paired_ratios(tmp_path):
     assert sphere["ms"]["quadratic"] == r["modes"]["quadratic"]
     c = r["render_command"]
     assert c["samples"] == 4 and c["aov"] == "beauty" and c["ms"] > 0 and c["ratio_to_quadratic"] > 0
+    assert c["iqr"][0] <= c["ratio_to_quadratic"] <= c["iqr"][1]
     p = run("bench", "render", "--mesh", tmp_path / "missing.obj")
     assert p.returncode == 2 and "no such file" in p.stderr and "Traceback" not in p.stderr
     from app.render.bench_shading import ROWS

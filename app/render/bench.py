@@ -148,7 +148,8 @@ def run(args) -> int:
     c = result["render_command"]
     print(
         f"  render command's frame ({c['samples']}x MSAA, beauty, read back) on {result['meshes'][0]['file']}: "
-        f"{c['ms']:.1f} ms, {c['ratio_to_quadratic']:.2f}x the benchmark's quadratic frame"
+        f"{c['ms']:.1f} ms, {c['ratio_to_quadratic']:.2f}x the benchmark's quadratic frame (rounds' IQR "
+        f"{c['iqr'][0]:.2f}-{c['iqr'][1]:.2f})"
     )
     return 0
 
@@ -256,11 +257,13 @@ def measure(renderer, label, mesh, normals, signs, size, rounds, command_frame=F
         "ratio_of_medians_quadratic_to_plain_linear": medians["quadratic"] / medians["plain"],
     }
     if command_frame:
+        ratio, spread = paired_ratio(samples["render_command"], samples["quadratic"])
         summary["render_command"] = {
             "samples": COMMAND_SAMPLES,
             "aov": "beauty",
             "ms": round(medians["render_command"], 3),
-            "ratio_to_quadratic": paired_ratio(samples["render_command"], samples["quadratic"])[0],
+            "ratio_to_quadratic": ratio,
+            "iqr": spread,
         }
     out["summary"] = summary
     fbo.release()
