@@ -19,7 +19,7 @@ import numpy as np
 from app.cliargs import count, file_name
 from app.errors import PhongError
 from app.render import MODES
-from app.render.command import add_geometry_argument, add_view_arguments
+from app.render.command import add_geometry_argument, add_samples_argument, add_view_arguments
 from app.resources import mesh as shipped_mesh
 
 BACKGROUND = (0.11, 0.11, 0.12)
@@ -59,12 +59,7 @@ def add_parser(sub) -> None:
     p.add_argument("--mode", default="quadratic", help=f"shading: {', '.join(MODES)} (default quadratic)")
     p.add_argument("--size", default="960x720", metavar="WxH", help="window size (default 960x720)")
     add_view_arguments(p)
-    p.add_argument(
-        "--samples",
-        type=count,
-        default=4,
-        help="MSAA samples: 1, 2, 4, ... up to the renderer's limit (llvmpipe's: 4) (default 4)",
-    )
+    add_samples_argument(p)
     p.add_argument(
         "--normals",
         choices=("file", "compute"),

@@ -51,12 +51,7 @@ def add_parser(sub) -> None:
         help="beauty (PNG or EXR, with straight alpha; the default; an EXR holds the PNG's display-encoded sRGB "
         "colour as floats, not linear light), or the world-space normal or position (float EXR)",
     )
-    p.add_argument(
-        "--samples",
-        type=count,
-        default=4,
-        help="MSAA samples: 1, 2, 4, ... up to the renderer's limit (llvmpipe's: 4) (default 4)",
-    )
+    add_samples_argument(p)
     p.add_argument(
         "--occluded",
         choices=("field", "linear"),
@@ -112,6 +107,16 @@ def add_geometry_argument(p) -> None:
         help="the curved geometry's edge cubics: arc (default: end tangents |d| / cos^2(phi / 2) long, a circular arc "
         "where both ends' normals are radial) or pn (the edge projected into the tangent plane, as curved PN "
         "triangles)",
+    )
+
+
+def add_samples_argument(p) -> None:
+    """``--samples``, shared by ``render`` and ``view``."""
+    p.add_argument(
+        "--samples",
+        type=count,
+        default=4,
+        help="MSAA samples: 1, 2, 4, ... up to the renderer's limit (llvmpipe's: 4) (default 4)",
     )
 
 

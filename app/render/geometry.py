@@ -196,7 +196,7 @@ class ShadingGeometry:
     def _trapezoid_arrays(self, curved):
         def make():
             both = _quad_corner_arrays(self._p, self._n, self._quad_corners, curved, TRAPEZOID)
-            w = 21 if curved is not None else 12
+            w = TRAPEZOID_FLOATS[curved is not None][0]
             return np.ascontiguousarray(both[:, :w]), np.ascontiguousarray(both[:, w:])
 
         return self._cached(("trapezoids", curved), make)
@@ -426,7 +426,7 @@ def quad_field_coefficients(n: np.ndarray, b: np.ndarray | None) -> np.ndarray:
 
 def _quad_corner_arrays(p, n, quads, mode, kind) -> np.ndarray:
     terms = 3 * (8 if mode is not None else 4)
-    width = {GENERAL: 35, CONVEX: 10 + terms, TRAPEZOID: 30 if mode is not None else 18}[kind]
+    width = {GENERAL: 35, CONVEX: 10 + terms, TRAPEZOID: sum(TRAPEZOID_FLOATS[mode is not None])}[kind]
     parts = []
     for lo in range(0, len(quads), CHUNK):
         c = quads[lo : lo + CHUNK]
@@ -467,6 +467,9 @@ def _quad_corner_arrays(p, n, quads, mode, kind) -> np.ndarray:
     return np.concatenate(parts) if parts else np.zeros((0, width), dtype=np.float32)
 
 
+#: A trapezoid corner's floats, (drawn, slopes), linear (False) and curved (True): position,
+#: (num, den, t), A, P (Q), X, Y; dA, dP (dQ) (trapezoid_terms).
+TRAPEZOID_FLOATS = {False: (3 + 3 + 2 * 3, 2 * 3), True: (3 + 3 + 3 * 3 + 2 * 3, 3 * 3)}
 #: The field's coefficients c0..c7 (quad_field_coefficients) with u and v exchanged.
 _SWAP_UV = (0, 2, 1, 3, 5, 4, 7, 6)
 

@@ -710,20 +710,26 @@ def box_rect(camera: Camera, size: tuple[int, int], lo: np.ndarray, hi: np.ndarr
     the hull of its eight corners' projections (the projection of a convex body in front of
     the eye is the hull of its points'), two pixels spare and a margin of 1e-6 of the box
     for float32. None where a corner is not in front of the eye's plane, or no pixel."""
-    w, h = size
     pad = 1e-6 * max(float(np.max(hi - lo)), 1.0)
     corners = np.array(np.meshgrid(*zip(lo - pad, hi + pad, strict=True), indexing="ij")).reshape(3, 8).T
     clip = np.column_stack([corners, np.ones(8)]) @ camera.view_projection.T
     if not (clip[:, 3] > 1e-9).all():
         return None
     ndc = clip[:, :2] / clip[:, 3:]
-    spans = []
-    for axis, pixels in ((0, w), (1, h)):
-        lo_px, hi_px = (ndc[:, axis].min() + 1) / 2 * pixels, (ndc[:, axis].max() + 1) / 2 * pixels
+    return _pixel_rect([(ndc[:, axis].min(), ndc[:, axis].max()) for axis in (0, 1)], size)
+
+
+def _pixel_rect(spans, size: tuple[int, int]) -> tuple[int, int, int, int] | None:
+    """(x0, y0, x1, y1) from the (lo, hi) normalized device coordinates of x and y: the
+    pixels between, two spare each side, clamped to the frame; None where they are not
+    finite or hold no pixel (``screen_rect``, ``box_rect``)."""
+    rect = []
+    for (lo, hi), pixels in zip(spans, size, strict=True):
+        lo_px, hi_px = (lo + 1) / 2 * pixels, (hi + 1) / 2 * pixels
         if not (np.isfinite(lo_px) and np.isfinite(hi_px)):
             return None
-        spans.append((max(int(np.floor(lo_px)) - 2, 0), min(int(np.ceil(hi_px)) + 2, pixels)))
-    (x0, x1), (y0, y1) = spans
+        rect.append((max(int(np.floor(lo_px)) - 2, 0), min(int(np.ceil(hi_px)) + 2, pixels)))
+    (x0, x1), (y0, y1) = rect
     if x0 >= x1 or y0 >= y1:
         return None
     return x0, y0, x1, y1
@@ -735,12 +741,11 @@ def screen_rect(camera: Camera, size: tuple[int, int], radius: float = 1.001) ->
     ``camera``: in a geometry's object space the bounding sphere, radius 1, with a margin
     for float32. None where the sphere reaches the eye's plane (it could cover the whole
     frame) or covers no pixel."""
-    w, h = size
     c = camera.view @ np.array([0.0, 0.0, 0.0, 1.0])
     p = camera.projection
     depth = -c[2]  # in front of the eye
     spans = []
-    for axis, pixels in ((0, w), (1, h)):
+    for axis in (0, 1):
         if camera.is_orthographic:
             ndc = p[axis, axis] * np.array([c[axis] - radius, c[axis] + radius]) + p[axis, 3]
         else:
@@ -751,12 +756,8 @@ def screen_rect(camera: Camera, size: tuple[int, int], radius: float = 1.001) ->
             if not abs(centre) + half < np.pi / 2:
                 return None
             ndc = p[axis, axis] * np.tan([centre - half, centre + half]) - p[axis, 2]
-        lo, hi = (ndc + 1) / 2 * pixels
-        spans.append((max(int(np.floor(lo)) - 2, 0), min(int(np.ceil(hi)) + 2, pixels)))
-    (x0, x1), (y0, y1) = spans
-    if x0 >= x1 or y0 >= y1:
-        return None
-    return x0, y0, x1, y1
+        spans.append((ndc[0], ndc[1]))
+    return _pixel_rect(spans, size)
 
 
 def embed_frame(region: Frame, rect: tuple[int, int, int, int], size: tuple[int, int], rig: Rig) -> Frame:
